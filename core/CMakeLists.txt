@@ -1,0 +1,13 @@
+# Physics library: no main, no argv, no files, no printing.
+add_library(jetpick_core
+  rock/RockModel.cpp
+  rock/VoxelIndex.cpp
+  sim/Bench.cpp
+  sim/ParamTable.cpp
+  sim/Specimen.cpp
+  sim/Verification.cpp
+)
+target_include_directories(jetpick_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jetpick_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE jetpick_warnings)
+# OpenVDB stays private: only rock/VoxelIndex.cpp includes it.
+target_link_libraries(jetpick_core PRIVATE OpenVDB::openvdb)

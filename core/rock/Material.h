@@ -1,0 +1,297 @@
+#pragma once
+// Rock constitutive model for one cell: linear elasticity, Drucker-Prager plasticity with
+// non-associated flow, apex return and cohesion softening, and a Rankine tension cutoff with
+// crack-band softening. Small strain, tension positive, stresses in Pa.
+//
+// Drucker-Prager (DESIGN §1): F = beta I1 + sqrt(J2) - kappa, plane-strain match
+//   beta = tan(phi) / sqrt(9 + 12 tan^2 phi),
+// with kappa calibrated so that uniaxial compression yields at the UCS:
+//   kappa0 = UCS (1/sqrt(3) - beta).
+// Plastic potential G = betaPsi I1 + sqrt(J2), betaPsi from the dilation angle.
+// Equivalent plastic strain increment: dLambda / sqrt(3), which equals the axial plastic strain
+// in uniaxial compression without dilation.
+//
+// Tension cutoff (Rankine, multi-surface in principal space) with linear softening of the tensile
+// strength against the crack strain k: sigma_t(k) = sigma_t (1 - k / eps_f), with the crack band
+//   eps_f = 2 G_f / (sigma_t h)        (Bazant & Oh 1983),
+// h the cell edge, so the energy dissipated per unit crack area is G_f whatever h is.
+// Tensile damage D_t = k / eps_f.
+//
+// The two surfaces are enforced by alternating returns (each a closest-point projection in the
+// energy norm) until both hold; see docs/decisions.md.
+//
+// All functions are pure, inline and thread-safe: they are called from the element loop.
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace jetpick {
+
+/// Symmetric stress or strain in Voigt order xx, yy, zz, xy, yz, xz (tensor shear components).
+struct Sym6 {
+    double xx = 0, yy = 0, zz = 0, xy = 0, yz = 0, xz = 0;
+};
+
+/// Constants of the rock model, SI, derived once from the scene (see makeRockMaterial()).
+struct RockMaterial {
+    double density = 0;      ///< physical density, kg/m^3
+    double youngs = 0;       ///< Pa
+    double poisson = 0;      ///< -
+    double bulk = 0;         ///< K, Pa
+    double shear = 0;        ///< G, Pa
+    double lambda = 0;       ///< Lame lambda, Pa
+    double pWaveModulus = 0; ///< lambda + 2G, Pa
+    double beta = 0;         ///< DP friction coefficient, -
+    double betaPsi = 0;      ///< DP dilation coefficient, -
+    double kappa0 = 0;       ///< initial DP cohesion term, Pa
+    double kappaResidual = 0; ///< residual DP cohesion term, Pa
+    double softeningStrain = 0; ///< equivalent plastic strain at residual cohesion, -
+    double tensileStrength = 0; ///< sigma_t, Pa
+    double fractureEnergy = 0;  ///< G_f, J/m^2
+    double crackStrainFull = 0; ///< eps_f = 2 G_f / (sigma_t h) for the cell edge h, -
+    double erosionDamage = 0;   ///< -
+    double erosionPlasticStrain = 0; ///< -
+};
+
+/// Drucker-Prager coefficient for an angle in degrees (plane-strain match).
+inline double dpBeta(double angleDeg) {
+    const double t = std::tan(angleDeg * M_PI / 180.0);
+    return t / std::sqrt(9.0 + 12.0 * t * t);
+}
+
+/// Builds the model constants. `cellEdge` (m) sets the crack band.
+inline RockMaterial makeRockMaterial(double density, double youngs, double poisson, double ucs,
+                                     double tensileStrength, double fractureEnergy, double frictionDeg,
+                                     double dilationDeg, double residualCohesion, double softeningStrain,
+                                     double erosionDamage, double erosionPlasticStrain, double cellEdge) {
+    RockMaterial m;
+    m.density = density;
+    m.youngs = youngs;
+    m.poisson = poisson;
+    m.bulk = youngs / (3.0 * (1.0 - 2.0 * poisson));
+    m.shear = youngs / (2.0 * (1.0 + poisson));
+    m.lambda = youngs * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson));
+    m.pWaveModulus = m.lambda + 2.0 * m.shear;
+    m.beta = dpBeta(frictionDeg);
+    m.betaPsi = dpBeta(dilationDeg);
+    m.kappa0 = ucs * (1.0 / std::sqrt(3.0) - m.beta);
+    m.kappaResidual = residualCohesion * m.kappa0;
+    m.softeningStrain = softeningStrain;
+    m.tensileStrength = tensileStrength;
+    m.fractureEnergy = fractureEnergy;
+    m.crackStrainFull = 2.0 * fractureEnergy / (tensileStrength * cellEdge);
+    m.erosionDamage = erosionDamage;
+    m.erosionPlasticStrain = erosionPlasticStrain;
+    return m;
+}
+
+inline double trace(const Sym6& s) { return s.xx + s.yy + s.zz; }
+
+/// sqrt(J2) of a stress.
+inline double sqrtJ2(const Sym6& s) {
+    const double p = trace(s) / 3.0;
+    const double dx = s.xx - p, dy = s.yy - p, dz = s.zz - p;
+    const double j2 = 0.5 * (dx * dx + dy * dy + dz * dz) + s.xy * s.xy + s.yz * s.yz + s.xz * s.xz;
+    return std::sqrt(std::max(j2, 0.0));
+}
+
+/// Elastic strain energy density 1/2 sigma : C^-1 : sigma = p^2 / (2K) + J2 / (2G), J/m^3.
+inline double elasticEnergyDensity(const RockMaterial& m, const Sym6& s) {
+    const double p = trace(s) / 3.0;
+    const double q = sqrtJ2(s);
+    return p * p / (2.0 * m.bulk) + q * q / (2.0 * m.shear);
+}
+
+/// Current DP cohesion term for equivalent plastic strain `epsP`, scaled by the cell's strength.
+inline double dpKappa(const RockMaterial& m, double epsP, double strength) {
+    const double f = std::min(epsP / m.softeningStrain, 1.0);
+    return strength * (m.kappa0 - (m.kappa0 - m.kappaResidual) * f);
+}
+
+/// Current tensile strength for crack strain `crack`, Pa.
+inline double tensileLimit(const RockMaterial& m, double crack, double strength) {
+    return strength * m.tensileStrength * std::max(1.0 - crack / m.crackStrainFull, 0.0);
+}
+
+/// Drucker-Prager return. Updates `s` and `epsP`; returns true when the stress was returned.
+inline bool returnDruckerPrager(const RockMaterial& m, double strength, Sym6& s, double& epsP) {
+    const double I1 = trace(s);
+    const double q = sqrtJ2(s);
+    const double kappa = dpKappa(m, epsP, strength);
+    const double F = m.beta * I1 + q - kappa;
+    if (F <= 1.0e-12 * m.kappa0) return false;
+
+    const double K = m.bulk, G = m.shear;
+    const double elasticDenom = 9.0 * K * m.beta * m.betaPsi + G;
+    // Softening slope dkappa/d(epsP) while the cohesion is still above its residual.
+    double dLambda;
+    if (epsP < m.softeningStrain) {
+        const double H = -strength * (m.kappa0 - m.kappaResidual) / m.softeningStrain;
+        // Guard the snap-back regime of extreme inputs: keep the local problem well posed.
+        const double denom = std::max(elasticDenom + H / std::sqrt(3.0), 0.05 * elasticDenom);
+        dLambda = F / denom;
+        if (epsP + dLambda / std::sqrt(3.0) > m.softeningStrain) {
+            // The increment passes the end of softening: solve the residual-cohesion piece.
+            const double Fres = m.beta * I1 + q - strength * m.kappaResidual;
+            dLambda = std::max(Fres / elasticDenom, (m.softeningStrain - epsP) * std::sqrt(3.0));
+        }
+    } else {
+        dLambda = F / elasticDenom;
+    }
+
+    if (q - G * dLambda >= 0.0) {
+        // Return to the cone: deviator scales, I1 shifts by the dilatancy.
+        const double qNew = q - G * dLambda;
+        const double I1New = I1 - 9.0 * K * m.betaPsi * dLambda;
+        const double scale = q > 0.0 ? qNew / q : 0.0;
+        const double p = I1 / 3.0, pNew = I1New / 3.0;
+        s.xx = pNew + (s.xx - p) * scale;
+        s.yy = pNew + (s.yy - p) * scale;
+        s.zz = pNew + (s.zz - p) * scale;
+        s.xy *= scale;
+        s.yz *= scale;
+        s.xz *= scale;
+        epsP += dLambda / std::sqrt(3.0);
+    } else {
+        // Apex: the deviator vanishes; the deviatoric plastic strain is what kills it.
+        epsP += q / (G * std::sqrt(3.0));
+        const double kappaNew = dpKappa(m, epsP, strength);
+        const double I1New = m.beta > 0.0 ? std::min(I1, kappaNew / m.beta) : I1;
+        s.xx = s.yy = s.zz = I1New / 3.0;
+        s.xy = s.yz = s.xz = 0.0;
+    }
+    return true;
+}
+
+/// True when every principal stress of `s` is at most `t`, without an eigen-decomposition.
+/// With g(l) = det(l I - s), whose roots are the principal stresses: the largest root is <= t
+/// exactly when t >= I1 / 3, g(t) >= 0 and g'(t) >= 0 (the inflection of g sits at I1 / 3, and
+/// left of the largest root g or g' is negative to the right of the inflection).
+inline bool principalsAtMost(const Sym6& s, double t) {
+    const double a = t - s.xx, b = t - s.yy, c = t - s.zz;
+    const double xy2 = s.xy * s.xy, yz2 = s.yz * s.yz, xz2 = s.xz * s.xz;
+    const double g = a * b * c - a * yz2 - b * xz2 - c * xy2 - 2.0 * s.xy * s.yz * s.xz;
+    const double dg = a * b + b * c + c * a - xy2 - yz2 - xz2;
+    return 3.0 * t >= trace(s) && g >= 0.0 && dg >= 0.0;
+}
+
+/// Principal stresses (ascending) and directions (columns).
+inline void principal(const Sym6& s, Eigen::Vector3d& values, Eigen::Matrix3d& vectors) {
+    Eigen::Matrix3d a;
+    a << s.xx, s.xy, s.xz, s.xy, s.yy, s.yz, s.xz, s.yz, s.zz;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(a);
+    values = eig.eigenvalues();
+    vectors = eig.eigenvectors();
+}
+
+/// Rankine tension cutoff with linear crack-band softening. Updates `s` and `crack`; returns true
+/// when the stress was returned.
+inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, double& crack) {
+    const double limit = tensileLimit(m, crack, strength);
+    if (principalsAtMost(s, limit * (1.0 + 1.0e-12))) return false;
+    Eigen::Vector3d sig;
+    Eigen::Matrix3d vec;
+    principal(s, sig, vec);
+    if (sig(2) <= limit * (1.0 + 1.0e-12)) return false;
+
+    const double lam = m.lambda, c11 = m.pWaveModulus;
+    const double hSoft = crack < m.crackStrainFull ? -strength * m.tensileStrength / m.crackStrainFull : 0.0;
+    // Active set: principal directions whose stress exceeds the limit. Solve
+    //   sigma_i^trial - sum_j C_ij d_j = limit + h sum_j d_j   for i active, d_j >= 0.
+    bool active[3] = {sig(0) > limit, sig(1) > limit, sig(2) > limit};
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    double target = limit, slope = hSoft;
+    for (int pass = 0; pass < 6; ++pass) {
+        Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+        for (int i = 0; i < 3; ++i) {
+            if (!active[i]) continue;
+            for (int j = 0; j < 3; ++j) A(i, j) = active[j] ? (i == j ? c11 : lam) + slope : 0.0;
+            rhs(i) = sig(i) - target;
+        }
+        d = A.partialPivLu().solve(rhs);
+        bool changed = false;
+        for (int i = 0; i < 3; ++i)
+            if (active[i] && d(i) < 0.0) {
+                active[i] = false;
+                changed = true;
+            }
+        if (!changed) {
+            const double sum = d.sum();
+            // Softening would pass full damage: the crack is open, it carries no tension.
+            if (slope != 0.0 && crack + sum > m.crackStrainFull) {
+                target = 0.0;
+                slope = 0.0;
+                changed = true;
+            } else {
+                const double newLimit = target + slope * sum;
+                for (int i = 0; i < 3; ++i) {
+                    if (active[i]) continue;
+                    double si = sig(i);
+                    for (int j = 0; j < 3; ++j) si -= (i == j ? c11 : lam) * d(j);
+                    if (si > newLimit * (1.0 + 1.0e-12) + 1.0e-9) {
+                        active[i] = true;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        if (!changed) break;
+    }
+    for (int i = 0; i < 3; ++i)
+        if (!active[i]) d(i) = 0.0;
+    Eigen::Vector3d sNew;
+    for (int i = 0; i < 3; ++i) {
+        sNew(i) = sig(i);
+        for (int j = 0; j < 3; ++j) sNew(i) -= (i == j ? c11 : lam) * d(j);
+    }
+    crack += d.sum();
+    const Eigen::Matrix3d a = vec * sNew.asDiagonal() * vec.transpose();
+    s.xx = a(0, 0);
+    s.yy = a(1, 1);
+    s.zz = a(2, 2);
+    s.xy = a(0, 1);
+    s.yz = a(1, 2);
+    s.xz = a(0, 2);
+    return true;
+}
+
+/// One stress update: elastic trial from the strain increment `de`, then the plastic returns.
+/// `strength` scales kappa and sigma_t of this cell (1 for the nominal rock). Returns false when the
+/// step was certainly elastic.
+inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de, Sym6& s, double& epsP,
+                         double& crack) {
+    const double lamTr = m.lambda * trace(de);
+    const double g2 = 2.0 * m.shear;
+    s.xx += lamTr + g2 * de.xx;
+    s.yy += lamTr + g2 * de.yy;
+    s.zz += lamTr + g2 * de.zz;
+    s.xy += g2 * de.xy;
+    s.yz += g2 * de.yz;
+    s.xz += g2 * de.xz;
+    // Fast exit for the common elastic state (both surfaces checked with cheap invariants).
+    const double I1 = trace(s);
+    const double q = sqrtJ2(s);
+    if (m.beta * I1 + q <= dpKappa(m, epsP, strength) && principalsAtMost(s, tensileLimit(m, crack, strength)))
+        return false;
+    // Alternate the two returns until the Rankine return leaves the stress alone; a Rankine
+    // return can push the stress back outside the cone when the other principals are compressive.
+    for (int pass = 0; pass < 4; ++pass) {
+        returnDruckerPrager(m, strength, s, epsP);
+        if (!returnRankine(m, strength, s, crack)) break;
+    }
+    return true;
+}
+
+/// Tensile damage of a cell, in [0, 1].
+inline double tensileDamage(const RockMaterial& m, double crack) { return std::min(crack / m.crackStrainFull, 1.0); }
+
+/// Damage shown to the user: the larger of tensile damage and the cohesion lost to plastic softening.
+inline double damage(const RockMaterial& m, double epsP, double crack) {
+    const double cohesionLoss = std::min(epsP / m.softeningStrain, 1.0) * (1.0 - m.kappaResidual / m.kappa0);
+    return std::max(tensileDamage(m, crack), cohesionLoss);
+}
+
+} // namespace jetpick

@@ -1,0 +1,168 @@
+#pragma once
+// The voxel rock: flat structure-of-arrays state over a sparse cell set, and its explicit step.
+//
+// Kinematics are small-strain on the fixed cube geometry (rock fails at strains below 1 %, and a
+// cell past the erosion threshold is removed), so every cell shares one constant gradient operator
+// (rock/Hex.h). Time integration is central difference (leapfrog): velocities live at half steps,
+// displacements and stresses at whole steps.
+//
+// One step (rockStep):
+//   1. nodes:    gather the forces of the node's own cells, v += dt f / m, u += dt v;
+//   2. boundary: prescribed velocities (reactions recorded) and Lysmer dashpots;
+//   3. cells:    strain increment from v, stress update (rock/Material.h), hourglass and bulk
+//                viscosity, erosion candidates;
+//   4. erosion:  remove cells past the threshold, and their orphaned nodes.
+// Phases 1 and 3 are parallel gathers over flat arrays (no atomics); their results do not depend
+// on the number of threads. Reductions (energies) use fixed blocks summed in order, so they do not
+// either.
+//
+// Units: SI. Ownership: a RockModel owns all its arrays and its VoxelIndex.
+
+#include "rock/Material.h"
+#include "rock/PaddedArray.h"
+#include "rock/VoxelIndex.h"
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace jetpick {
+
+/// Thrown when the state stops being finite; names where.
+class NumericalError : public std::runtime_error {
+public:
+    NumericalError(const std::string& what, size_t atStep, double atTime) :
+        std::runtime_error(what), step(atStep), time(atTime) {}
+    size_t step;
+    double time;
+};
+
+/// Settings of the rock dynamics (beyond the material).
+struct RockDynamics {
+    double voxel = 0.5e-3;           ///< cell edge h, m
+    double massScaling = 1.0;        ///< density multiplier, -
+    double hourglassCoefficient = 0.1; ///< c_hg, -
+    double bulkViscosity = 0.06;     ///< linear bulk viscosity C1, -
+    double timeStepSafety = 0.9;     ///< fraction of the critical step, -
+};
+
+/// A set of nodes whose velocity component is prescribed: v = velocity * min(t / rampTime, 1).
+struct VelocityBoundary {
+    std::string name;
+    std::vector<uint32_t> nodes;
+    int component = 0;     ///< 0 x, 1 y, 2 z
+    double velocity = 0.0; ///< m/s after the ramp
+    double rampTime = 0.0; ///< s
+    double reaction = 0.0; ///< total reaction force on the nodes at the last step, N
+};
+
+/// Viscous dashpot on a boundary node: force -c_i v_i per component, c in N s/m.
+struct Dashpot {
+    uint32_t node;
+    double c[3];
+};
+
+/// Energy accounts, J. `internal` and `kinetic` are current values (see rockEnergy()); the others
+/// accumulate over the run.
+struct EnergyAccount {
+    double externalWork = 0;  ///< work of prescribed velocities (and, later, contact)
+    double internal = 0;      ///< elastic strain energy + hourglass energy, now
+    double kinetic = 0;       ///< now
+    double plasticCrack = 0;  ///< dissipated by plasticity and cracking
+    double viscous = 0;       ///< dissipated by bulk viscosity
+    double boundary = 0;      ///< absorbed by the dashpots
+    double eroded = 0;        ///< elastic + kinetic energy removed with eroded cells
+    double dissipated() const { return plasticCrack + viscous + boundary; }
+    /// |W_ext - (internal + kinetic + dissipated + eroded)| over the larger side.
+    double balanceErrorRel() const;
+};
+
+enum class CellStatus : uint8_t { Active = 0, Eroded = 1 };
+
+struct RockModel {
+    RockMaterial material;
+    RockDynamics dynamics;
+    double dt = 0;            ///< time step, s
+    double criticalDt = 0;    ///< Irons bound without bulk viscosity, s
+    double hourglassStiffness = 0; ///< k of rock/Hex.h, N/m
+    double cellMass = 0;      ///< scaled mass of one cell, kg
+    double pWaveSpeed = 0;    ///< with the scaled density, m/s
+
+    RockTopology topology;
+    std::unique_ptr<VoxelIndex> index;
+    size_t numCells = 0, numNodes = 0;
+
+    // Node state (size numNodes).
+    PaddedArray<double> ux, uy, uz; ///< displacement at step n, m
+    PaddedArray<double> vx, vy, vz; ///< velocity at n - 1/2 (after a step: n + 1/2), m/s
+    PaddedArray<uint8_t> nodeCellCount; ///< live cells around the node (0: removed)
+    double invMassByCount[9] = {};      ///< 1 / nodal mass for a node with c live cells
+
+    // Cell state (size numCells + 1: the last cell is a zero dummy for the gather).
+    PaddedArray<double> sxx, syy, szz, sxy, syz, sxz; ///< Cauchy stress, Pa
+    PaddedArray<double> plasticStrain; ///< equivalent plastic strain, -
+    PaddedArray<double> crackStrain;   ///< Rankine crack strain, -
+    PaddedArray<float> hourglass;      ///< 12 per cell: k q_ik at [12 e + 4 i + k], N
+    PaddedArray<float> bulkStress;     ///< bulk viscous stress, Pa
+    PaddedArray<float> strength;       ///< strength factor of the cell, -
+    PaddedArray<uint8_t> status;       ///< CellStatus
+
+    std::vector<VelocityBoundary> velocityBoundaries;
+    std::vector<Dashpot> dashpots;
+
+    EnergyAccount energy;
+    double time = 0;
+    size_t step = 0;
+    size_t erodedCells = 0;
+    size_t removedNodes = 0;
+
+    // Fixed-block partial sums (thread-count independent reductions).
+    std::vector<double> cellBlockSums, nodeBlockSums;
+};
+
+/// Builds a rock over `cells` (voxel coordinates; cell (i,j,k) spans [i h, (i+1) h] etc.).
+std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const RockMaterial& material,
+                                          const RockDynamics& dynamics);
+
+/// Critical time step of one cell by the element eigenvalue bound (Irons): 2 / omega_max with
+/// omega_max^2 the largest eigenvalue of the cell's stiffness over its lumped nodal mass. The bound
+/// holds for any assembly of such cells. Without the bulk viscosity reduction.
+double criticalTimeStep(const RockMaterial& material, const RockDynamics& dynamics);
+
+/// Stiffness matrix (24 x 24, dof 3 a + i) of one cell as the solver applies it: one-point
+/// elasticity plus hourglass, probed from the force kernel. For tests and the time step.
+std::vector<double> cellStiffnessMatrix(const RockMaterial& material, const RockDynamics& dynamics);
+
+/// Advances the rock by one step of model.dt. Throws NumericalError when the state is not finite.
+void rockStep(RockModel& model);
+
+/// Updates model.energy.internal and .kinetic (a pass over the state).
+void updateEnergy(RockModel& model);
+
+/// Position of node n (undeformed), m.
+inline void nodePosition(const RockModel& m, size_t n, double x[3]) {
+    const Ijk& p = m.topology.nodeIjk[n];
+    x[0] = p.i * m.dynamics.voxel;
+    x[1] = p.j * m.dynamics.voxel;
+    x[2] = p.k * m.dynamics.voxel;
+}
+
+/// Per-cell fields for output, one value per cell.
+struct CellFields {
+    std::vector<float> damage, vonMises, pressure, plasticStrain;
+    std::vector<uint8_t> eroded;
+};
+CellFields cellFields(const RockModel& model);
+
+/// Largest tensile (>= 0) and compressive (<= 0) principal stress over live cells, Pa.
+void principalStressRange(const RockModel& model, double& maxTensile, double& maxCompressive);
+
+/// Bytes held by the rock: every state array, index table and the OpenVDB grids.
+size_t rockMemoryBytes(const RockModel& model);
+
+/// Sum of the node-level forces of the cells on node n (internal force), N. For reactions, tests.
+void nodeInternalForce(const RockModel& model, size_t n, double f[3]);
+
+} // namespace jetpick

@@ -1,0 +1,55 @@
+#pragma once
+// Sparse voxel topology of the rock on OpenVDB grids, and the flat index tables built from it.
+//
+// OpenVDB holds which cells exist and maps a cell or node coordinate to its flat index; the hot
+// loops never touch it. This header does not include OpenVDB (it is slow to compile): the grids
+// live behind a pointer to an implementation.
+//
+// Thread safety: lookups are read-only and may be called from several threads.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace jetpick {
+
+/// Integer cell or node coordinate (voxel units). Node (i, j, k) sits at (i h, j h, k h).
+struct Ijk {
+    int32_t i = 0, j = 0, k = 0;
+    bool operator==(const Ijk& o) const { return i == o.i && j == o.j && k == o.k; }
+};
+
+constexpr uint32_t kNoIndex = 0xffffffffu;
+
+/// Flat topology built from a set of cells.
+struct RockTopology {
+    std::vector<Ijk> cellIjk;        ///< per cell, in OpenVDB order (leaf by leaf)
+    std::vector<Ijk> nodeIjk;        ///< per node, in OpenVDB order
+    std::vector<uint32_t> cellNodes; ///< 8 per cell, local node a = ix + 2 iy + 4 iz
+    /// 8 per node: slot s = sx + 2 sy + 4 sz holds the cell at node + (sx - 1, sy - 1, sz - 1),
+    /// in which this node is local node 7 - s; numCells marks "no cell" (a zero dummy cell).
+    std::vector<uint32_t> nodeCells;
+};
+
+class VoxelIndex {
+public:
+    /// Builds the cell and node grids from `cells` (duplicates allowed) and fills `topology`.
+    VoxelIndex(const std::vector<Ijk>& cells, RockTopology& topology);
+    ~VoxelIndex();
+    VoxelIndex(const VoxelIndex&) = delete;
+    VoxelIndex& operator=(const VoxelIndex&) = delete;
+
+    /// Flat index of the cell at `c`, or kNoIndex.
+    uint32_t cellIndex(const Ijk& c) const;
+    /// Flat index of the node at `n`, or kNoIndex.
+    uint32_t nodeIndex(const Ijk& n) const;
+    /// Bytes held by the OpenVDB grids.
+    size_t memoryBytes() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> mImpl;
+};
+
+} // namespace jetpick

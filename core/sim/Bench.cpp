@@ -1,0 +1,62 @@
+#include "sim/Bench.h"
+
+#include "rock/RockModel.h"
+#include "sim/SceneDesc.h"
+#include "sim/Specimen.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <random>
+
+namespace jetpick {
+
+std::vector<BenchFigure> benchRock(const BenchOptions& opt) {
+    const RockDesc rock; // the study's rock
+    const int n = opt.cellsPerEdge;
+    std::vector<Ijk> cells;
+    cells.reserve(size_t(n) * n * n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) cells.push_back({i, j, -k - 1});
+    auto m = buildRockModel(cells, rockMaterialFromScene(rock, rock.voxelSize), rockDynamicsFromScene(rock));
+
+    // Random velocities of a few m/s strain the block by ~1e-3 per few steps: enough to send a
+    // share of the cells through the plastic and tension returns.
+    std::mt19937 rng(7u);
+    for (size_t i = 0; i < m->numNodes; ++i) {
+        m->vx[i] = (double(rng() % 2001) - 1000.0) * 2e-3;
+        m->vy[i] = (double(rng() % 2001) - 1000.0) * 2e-3;
+        m->vz[i] = (double(rng() % 2001) - 1000.0) * 2e-3;
+    }
+    VelocityBoundary platen{"platen", {}, 2, -2.0, 0.0, 0.0};
+    VelocityBoundary base{"base", {}, 2, 0.0, 0.0, 0.0};
+    for (size_t i = 0; i < m->numNodes; ++i) {
+        const Ijk& p = m->topology.nodeIjk[i];
+        const bool centre = std::abs(p.i - n / 2) < n / 6 && std::abs(p.j - n / 2) < n / 6;
+        if (p.k == 0 && centre) platen.nodes.push_back(uint32_t(i));
+        if (p.k == -n) base.nodes.push_back(uint32_t(i));
+    }
+    m->velocityBoundaries = {platen, base};
+
+    for (int s = 0; s < 10; ++s) rockStep(*m); // warm caches and page in
+    std::vector<double> rates;
+    for (int r = 0; r < opt.repeats; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int s = 0; s < opt.steps; ++s) rockStep(*m);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        rates.push_back(double(m->numCells) * opt.steps / wall);
+    }
+    std::sort(rates.begin(), rates.end());
+    const double median = rates[rates.size() / 2];
+    return {{"rock_element_steps_per_s", median, "1/s"},
+            {"rock_element_steps_per_s_min", rates.front(), "1/s"},
+            {"rock_element_steps_per_s_max", rates.back(), "1/s"},
+            {"rock_bytes_per_element", double(rockMemoryBytes(*m)) / double(m->numCells), "B"},
+            {"rock_cells", double(m->numCells), "-"},
+            {"rock_eroded_cells", double(m->erodedCells), "-"},
+            {"threads", double(omp_get_max_threads()), "-"}};
+}
+
+} // namespace jetpick

@@ -1,0 +1,117 @@
+#pragma once
+// Plain description of a scene: value structs with in-class defaults, SI units throughout.
+//
+// The defaults here are the only place a default value lives. The parameter table
+// (ParamTable.h) maps each member to its scene key, file unit, range and doc line; the reader,
+// `--set`, `jetpick scene --print-defaults` and the docs are all driven from that table.
+// Values come from DESIGN.md §1: the reference study's inputs (Liu et al. 2015) and the defaults
+// for what the study does not give.
+
+#include <string>
+
+namespace jetpick {
+
+/// Rock: the study's sandstone (Liu et al. 2015, Table 1) plus model choices.
+struct RockDesc {
+    double density = 2456.0;        ///< kg/m^3
+    double youngsModulus = 29.57e9; ///< Pa
+    double poissonRatio = 0.26;     ///< -
+    double ucs = 37.48e6;           ///< uniaxial compressive strength, Pa
+    double tensileStrength = 3.0e6; ///< Pa (UCS/12.5)
+    double fractureEnergy = 20.0;   ///< tensile fracture energy G_f, J/m^2
+    double frictionAngle = 35.0;    ///< Drucker-Prager friction angle, degrees
+    double dilationAngle = 5.0;     ///< plastic potential angle, degrees
+    /// Residual cohesion as a fraction of the initial kappa, reached at softeningPlasticStrain.
+    double residualCohesion = 0.2;
+    double softeningPlasticStrain = 0.01; ///< equivalent plastic strain at residual cohesion, -
+    double erosionDamage = 0.99;          ///< erode when tensile damage reaches this, -
+    double erosionPlasticStrain = 0.2;    ///< erode when equivalent plastic strain reaches this, -
+    double voxelSize = 0.5e-3;            ///< cell edge, m
+    double hourglassCoefficient = 0.1;    ///< Flanagan-Belytschko stiffness coefficient, -
+    double bulkViscosity = 0.06;          ///< linear bulk viscosity coefficient, -
+    double massScaling = 1.0;             ///< density multiplier for the dynamics, -
+    double timeStepSafety = 0.9;          ///< fraction of the Irons-bound critical step, -
+    std::string boundary = "absorbing";   ///< "absorbing" (Lysmer dashpots) or "fixed"
+    double blockLength = 0.580;           ///< experimental block, along x, m
+    double blockWidth = 0.400;            ///< along y, m
+    double blockHeight = 0.200;           ///< along z, m
+    /// Half-width and depth of the active band around the cut path, in cutting depths.
+    double bandDepths = 3.0;
+};
+
+/// Pick: rigid cemented-carbide cone (DESIGN §1 and §2.2).
+struct PickDesc {
+    double density = 14600.0;         ///< kg/m^3
+    double youngsModulus = 600.0e9;   ///< Pa
+    double poissonRatio = 0.22;       ///< -
+    double depth = 10.0e-3;           ///< cutting depth d, m
+    double travel = 80.0e-3;          ///< length of the cut, m
+    double attackAngle = 45.0;        ///< pick axis to cutting direction, degrees
+    double coneHalfAngle = 40.0;      ///< carbide tip half-angle, degrees
+    double noseRadius = 1.0e-3;       ///< spherical nose radius, m
+    double carbideDiameter = 18.0e-3; ///< m
+    double bodyHalfAngle = 25.0;      ///< steel body cone half-angle, degrees
+    double bodyDiameter = 40.0e-3;    ///< m
+    double friction = 0.2;            ///< pick-rock Coulomb coefficient, -
+    double speed = 2.0 / 60.0;        ///< physical cutting speed, m/s (2 m/min)
+    double speedUp = 100.0;           ///< simulated speed / physical speed, -
+    double penaltyScale = 1.0;        ///< contact penalty stiffness multiplier, -
+};
+
+/// Water and its equation of state (LS-DYNA Grueneisen constants of the study).
+struct WaterDesc {
+    double density = 1000.0;      ///< rho0, kg/m^3
+    double viscosity = 0.001;     ///< dynamic viscosity, Pa s
+    std::string eos = "gruneisen"; ///< "gruneisen" or "tait"
+    double soundSpeed = 1647.0;   ///< Grueneisen C, m/s
+    double s1 = 1.921;            ///< Grueneisen S1, -
+    double s2 = -0.096;           ///< Grueneisen S2, -
+    double s3 = 0.0;              ///< Grueneisen S3, -
+    double gamma0 = 0.35;         ///< Grueneisen gamma0, -
+    double a = 0.0;               ///< Grueneisen volume correction a, -
+    double taitExponent = 7.0;    ///< Tait gamma, -
+    double cavitationPressure = -0.1e6; ///< pressure floor, Pa
+};
+
+/// Water jet and its placement (DESIGN §1 table of modes).
+struct JetDesc {
+    std::string mode = "none";         ///< "none", "JCP", "JFP", "JRP", "JSP"
+    double pressure = 40.0e6;          ///< pump pressure, Pa
+    double distance = 5.0e-3;          ///< jet-to-tip distance l, m
+    double standoff = 5.0e-3;          ///< rock surface to nozzle exit along the jet, m
+    double radius = 1.0e-3;            ///< m
+    double velocityCoefficient = 44.67; ///< v = coeff * sqrt(p / MPa), m/s
+    /// Jet axis inclination from the vertical, degrees; negative means "use the mode preset".
+    double inclination = -1.0;
+};
+
+/// A laboratory specimen test on the voxel rock (the rock-only scene type).
+struct SpecimenDesc {
+    std::string test = "compression"; ///< "compression" or "tension"
+    double length = 10.0e-3;          ///< along the load axis x, m
+    double width = 5.0e-3;            ///< square cross-section edge, m
+    double strainRate = 5.0;          ///< nominal axial strain rate, 1/s
+    double finalStrain = 3.0e-3;      ///< stop at this nominal axial strain, -
+    /// Strength of the cells outside the mid-length layer relative to the material value; the
+    /// layer at nominal strength is where a tension crack localises.
+    double strongerOutside = 1.02;
+};
+
+/// Outputs a run writes besides the always-written summary and manifest.
+struct OutputDesc {
+    int vtkSnapshots = 5;  ///< number of VTK snapshots over the run (0: none)
+    bool vdb = true;       ///< write rock.vdb
+    int historyPoints = 400; ///< samples of the load history written to CSV
+};
+
+struct SceneDesc {
+    std::string type = "specimen"; ///< scene type; "specimen" is the rock-only laboratory test
+    RockDesc rock;
+    PickDesc pick;
+    WaterDesc water;
+    JetDesc jet;
+    SpecimenDesc specimen;
+    OutputDesc output;
+};
+
+} // namespace jetpick

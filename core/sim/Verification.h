@@ -1,0 +1,35 @@
+#pragma once
+// Built-in verification cases (DESIGN §6): each runs a small model and compares one measured
+// number with its analytic or literature target. Physics only; the driver prints.
+
+#include "sim/SceneDesc.h"
+
+#include <string>
+#include <vector>
+
+namespace jetpick {
+
+struct CheckResult {
+    std::string name;   ///< "case" or "case.quantity"
+    double measured = 0;
+    double expected = 0;
+    double tolerance = 0; ///< absolute, in `unit`
+    std::string unit;
+    bool passed = false;
+    std::string detail; ///< what was measured and how, one line
+    double wallSeconds = 0;
+};
+
+struct VerificationCase {
+    std::string name;
+    std::string description;
+};
+
+/// The cases `jetpick verify` knows, in the order they run.
+std::vector<VerificationCase> verificationCases();
+
+/// Runs one case on the rock of `scene` (the study's defaults unless overridden). Throws
+/// std::invalid_argument for an unknown name.
+std::vector<CheckResult> runVerification(const std::string& name, const SceneDesc& scene);
+
+} // namespace jetpick

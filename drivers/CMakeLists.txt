@@ -1,0 +1,6 @@
+add_executable(jetpick main.cpp)
+add_dependencies(jetpick jetpick_version)
+target_include_directories(jetpick PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(jetpick PRIVATE jetpick_core jetpick_io jetpick_warnings CLI11::CLI11
+                      nlohmann_json::nlohmann_json fmt::fmt tomlplusplus::tomlplusplus)
+set_target_properties(jetpick PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,445 @@
+// jetpick: rock breaking by a conical pick assisted by a high-pressure water jet.
+//
+// Sample runs:
+//   jetpick run                                   # the built-in default scene
+//   jetpick run --set specimen.test=tension --out runs/tension
+//   jetpick run scene.toml --set rock.voxel_mm=1 --threads 2 --quiet
+//   jetpick verify                                # every verification case
+//   jetpick verify ucs wave --json
+//   jetpick bench --json
+//   jetpick scene --print-defaults
+//
+// Exit codes: 0 success, 1 failed verification, 2 bad input, 3 numerical failure, 4 I/O error.
+
+#include "Output.h"
+#include "Progress.h"
+#include "SceneFile.h"
+#include "jetpick_version.h"
+#include "rock/RockModel.h"
+#include "sim/Bench.h"
+#include "sim/Specimen.h"
+#include "sim/Verification.h"
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <toml++/toml.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+using namespace jetpick;
+
+namespace {
+
+enum Exit { kOk = 0, kVerifyFailed = 1, kBadInput = 2, kNumerical = 3, kIo = 4 };
+
+std::string isoTime(std::chrono::system_clock::time_point t) {
+    const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+    std::tm tm{};
+    gmtime_r(&tt, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+std::string defaultRunDir() {
+    const std::time_t tt = std::time(nullptr);
+    std::tm tm{};
+    localtime_r(&tt, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+    std::string dir = std::string("runs/") + buf;
+    for (int i = 2; fs::exists(dir); ++i) dir = std::string("runs/") + buf + "-" + std::to_string(i);
+    return dir;
+}
+
+json versionJson() {
+    return {{"git", JETPICK_GIT_HASH}, {"dirty", JETPICK_GIT_DIRTY}, {"build_type", JETPICK_BUILD_TYPE}};
+}
+
+json libraryVersions() {
+    return {{"compiler", JETPICK_COMPILER},
+            {"openvdb", vdbLibraryVersion()},
+            {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+            {"tomlplusplus", fmt::format("{}.{}.{}", TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH)},
+            {"cli11", CLI11_VERSION},
+            {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
+                                          NLOHMANN_JSON_VERSION_PATCH)},
+            {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},
+            {"openmp", _OPENMP}};
+}
+
+/// Reads the scene and applies the overrides; prints the message and returns false on bad input.
+bool loadScene(const std::string& path, const std::vector<std::string>& overrides, SceneDesc& scene) {
+    try {
+        scene = path.empty() ? SceneDesc{} : readSceneFile(path);
+        for (size_t i = 0; i < overrides.size(); ++i) applyOverride(scene, overrides[i], int(i) + 1);
+        validateScene(scene, path.empty() ? "--set" : path);
+        return true;
+    } catch (const InputError& e) {
+        std::cerr << "jetpick: " << e.what() << "\n";
+        return false;
+    }
+}
+
+bool setThreads(int threads) {
+    if (threads < 0 || threads > 1024) {
+        std::cerr << "jetpick: --threads: " << threads << " is not a thread count (1..1024, 0 = all)\n";
+        return false;
+    }
+    if (threads > 0) omp_set_num_threads(threads);
+    return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// jetpick run
+
+struct RunOptions {
+    std::string scene;
+    std::vector<std::string> overrides;
+    std::string out;
+    int threads = 0;
+    bool quiet = false;
+    std::string commandLine;
+};
+
+json energyJson(const EnergyAccount& e) {
+    return {{"external_work_J", e.externalWork},  {"internal_J", e.internal},
+            {"kinetic_J", e.kinetic},             {"dissipated_J", e.dissipated()},
+            {"eroded_J", e.eroded},               {"balance_error_rel", e.balanceErrorRel()},
+            {"plastic_and_crack_J", e.plasticCrack}, {"bulk_viscosity_J", e.viscous},
+            {"boundary_absorbed_J", e.boundary}};
+}
+
+int runCommand(const RunOptions& opt) {
+    // 1. Scene: parse and check everything before anything is written.
+    SceneDesc scene;
+    if (!loadScene(opt.scene, opt.overrides, scene)) return kBadInput;
+    if (!setThreads(opt.threads)) return kBadInput;
+    const int threads = omp_get_max_threads();
+    const std::string out = opt.out.empty() ? defaultRunDir() : opt.out;
+    const auto startTime = std::chrono::system_clock::now();
+    const auto wallStart = std::chrono::steady_clock::now();
+
+    try {
+        // 2. Run folder: the resolved scene and the manifest of how the run was made.
+        makeDirectory(out);
+        writeTextAtomic(out + "/scene.resolved.toml",
+                        "# Resolved scene of this run (defaults + file + overrides), in file units.\n" +
+                            sceneToToml(scene, false));
+        json manifest = {{"program", "jetpick"},
+                         {"command_line", opt.commandLine},
+                         {"scene_file", opt.scene.empty() ? "(built-in default)" : opt.scene},
+                         {"overrides", opt.overrides},
+                         {"version", versionJson()},
+                         {"threads", threads},
+                         {"libraries", libraryVersions()},
+                         {"start_time", isoTime(startTime)}};
+        writeTextAtomic(out + "/manifest.json", manifest.dump(2) + "\n");
+
+        // 3. Build the modules the scene names (a specimen: the rock only).
+        SpecimenTest test(scene.specimen, scene.rock);
+        RockModel& rock = test.rock();
+        if (!opt.quiet)
+            std::cerr << fmt::format("jetpick: specimen {} test, {} cells, {} nodes, voxel {} mm, dt {:.3g} s, "
+                                     "{} threads -> {}\n",
+                                     scene.specimen.test, rock.numCells, rock.numNodes, scene.rock.voxelSize * 1e3,
+                                     rock.dt, threads, out);
+
+        // 4. The loop: step, record the history, write snapshots.
+        const size_t planned = std::max<size_t>(test.plannedSteps(), 1);
+        const size_t historyEvery = std::max<size_t>(1, planned / size_t(scene.output.historyPoints));
+        const int snapshots = scene.output.vtkSnapshots;
+        const size_t snapshotEvery = snapshots > 0 ? std::max<size_t>(1, planned / size_t(snapshots)) : 0;
+        std::vector<std::pair<double, std::string>> pvd;
+        std::ostringstream history;
+        history << "step,time_s,strain,stress_MPa,external_work_J,kinetic_J,dissipated_J,eroded_cells\n";
+        double maxTensile = 0, maxCompressive = 0;
+        double rockSeconds = 0, outputSeconds = 0;
+        Progress progress("run", opt.quiet);
+        if (snapshots > 0) makeDirectory(out + "/vtk");
+
+        auto snapshot = [&](const std::string& name) {
+            const auto t0 = std::chrono::steady_clock::now();
+            writeRockVtu(out + "/vtk/" + name, rock);
+            pvd.emplace_back(rock.time, "vtk/" + name);
+            writePvd(out + "/rock.pvd", pvd);
+            outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        };
+        auto record = [&] {
+            double hi, lo;
+            principalStressRange(rock, hi, lo);
+            maxTensile = std::max(maxTensile, hi);
+            maxCompressive = std::min(maxCompressive, lo);
+            history << fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", rock.step, rock.time,
+                                   test.strain(), test.stress() * 1e-6, rock.energy.externalWork,
+                                   rock.energy.kinetic, rock.energy.dissipated(), rock.erodedCells);
+        };
+
+        if (snapshots > 0) snapshot("rock_000000.vtu");
+        try {
+            while (!test.done()) {
+                const auto t0 = std::chrono::steady_clock::now();
+                test.step();
+                rockSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                if (rock.step % historyEvery == 0) {
+                    updateEnergy(rock);
+                    record();
+                }
+                if (snapshotEvery && rock.step % snapshotEvery == 0)
+                    snapshot(fmt::format("rock_{:06d}.vtu", rock.step));
+                progress.update(test.progress(), fmt::format("strain {:.2e} stress {:.2f} MPa", test.strain(),
+                                                             test.stress() * 1e-6));
+            }
+        } catch (const NumericalError& e) {
+            progress.finish("failed");
+            std::cerr << fmt::format("jetpick: numerical failure at step {}, time {:.6g} s: {}\n", e.step, e.time,
+                                     e.what());
+            // The last state, for a look at what went wrong.
+            writeRockVtu(out + "/last_state.vtu", rock);
+            json summary = {{"status", "failed"},
+                            {"error", e.what()},
+                            {"failed_step", e.step},
+                            {"failed_time_s", e.time},
+                            {"version", versionJson()}};
+            writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n");
+            return kNumerical;
+        }
+        updateEnergy(rock);
+        record();
+        if (snapshots > 0 && (pvd.empty() || pvd.back().first != rock.time))
+            snapshot(fmt::format("rock_{:06d}.vtu", rock.step));
+        progress.finish(fmt::format("done, {} steps, peak {:.3f} MPa", rock.step, test.peakStress() * 1e-6));
+
+        // 5. Outputs.
+        const auto t0 = std::chrono::steady_clock::now();
+        writeTextAtomic(out + "/specimen.csv", history.str());
+        if (scene.output.vdb) writeRockVdb(out + "/rock.vdb", rock);
+        outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+        const double expectedPeak = test.tension() ? scene.rock.tensileStrength : scene.rock.ucs;
+        json summary = {
+            {"status", "completed"},
+            {"scene_type", scene.type},
+            {"mode", scene.jet.mode},
+            {"specimen",
+             {{"test", scene.specimen.test},
+              {"peak_stress_MPa", test.peakStress() * 1e-6},
+              {"expected_peak_MPa", expectedPeak * 1e-6},
+              {"strain_at_peak", test.strainAtPeak()},
+              {"final_strain", test.strain()},
+              {"dissipated_per_area_J_m2", test.dissipatedPerArea()},
+              {"length_mm", test.length() * 1e3},
+              {"cross_section_mm2", test.crossSection() * 1e6}}},
+            {"stress", {{"max_compressive_MPa", maxCompressive * 1e-6}, {"max_tensile_MPa", maxTensile * 1e-6}}},
+            {"energy", energyJson(rock.energy)},
+            {"rock",
+             {{"cells", rock.numCells},
+              {"nodes", rock.numNodes},
+              {"eroded_cells", rock.erodedCells},
+              {"removed_nodes", rock.removedNodes},
+              {"voxel_mm", scene.rock.voxelSize * 1e3},
+              {"time_step_s", rock.dt},
+              {"critical_time_step_s", rock.criticalDt},
+              {"mass_scaling", scene.rock.massScaling},
+              {"bytes_per_cell", double(rockMemoryBytes(rock)) / double(rock.numCells)}}},
+            {"timing",
+             {{"wall_s", wall},
+              {"steps", rock.step},
+              {"threads", threads},
+              {"rock_element_steps_per_s", rockSeconds > 0 ? double(rock.numCells) * double(rock.step) / rockSeconds : 0.0},
+              {"per_module_s", {{"rock", rockSeconds}, {"output", outputSeconds}}}}},
+            {"modules", {{"rock", true}, {"pick", false}, {"jet", false}}},
+            {"version", versionJson()}};
+        manifest["end_time"] = isoTime(std::chrono::system_clock::now());
+        writeTextAtomic(out + "/manifest.json", manifest.dump(2) + "\n");
+        writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n"); // last: marks the run complete
+        if (!opt.quiet)
+            std::cout << fmt::format("{} test: peak {:.3f} MPa (expected {:.3f}), energy balance error {:.2e}, "
+                                     "wall {:.1f} s\n",
+                                     scene.specimen.test, test.peakStress() * 1e-6, expectedPeak * 1e-6,
+                                     rock.energy.balanceErrorRel(), wall);
+        return kOk;
+    } catch (const IoError& e) {
+        std::cerr << "jetpick: I/O error: " << e.what() << "\n";
+        return kIo;
+    } catch (const NumericalError& e) {
+        std::cerr << fmt::format("jetpick: numerical failure at step {}, time {:.6g} s: {}\n", e.step, e.time,
+                                 e.what());
+        return kNumerical;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// jetpick verify
+
+int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson,
+                  const std::vector<std::string>& overrides, int threads) {
+    const auto cases = verificationCases();
+    if (list) {
+        for (const auto& c : cases) std::cout << fmt::format("{:<10} {}\n", c.name, c.description);
+        return kOk;
+    }
+    SceneDesc scene;
+    if (!loadScene("", overrides, scene)) return kBadInput;
+    if (!setThreads(threads)) return kBadInput;
+    std::vector<std::string> todo = names;
+    if (todo.empty())
+        for (const auto& c : cases) todo.push_back(c.name);
+    for (const auto& n : todo) {
+        bool known = false;
+        for (const auto& c : cases) known = known || c.name == n;
+        if (!known) {
+            std::cerr << "jetpick: verify: unknown case '" << n << "'; 'jetpick verify --list' lists them\n";
+            return kBadInput;
+        }
+    }
+    std::vector<CheckResult> results;
+    try {
+        for (const auto& n : todo) {
+            auto r = runVerification(n, scene);
+            results.insert(results.end(), r.begin(), r.end());
+            if (!asJson)
+                for (const auto& c : r)
+                    std::cout << fmt::format("{:<22} {:>13.6g} {:<6} expected {:>11.6g} +- {:<9.3g} {}  ({:.1f} s) {}\n",
+                                             c.name, c.measured, c.unit, c.expected, c.tolerance,
+                                             c.passed ? "PASS" : "FAIL", c.wallSeconds, c.detail)
+                              << std::flush;
+        }
+    } catch (const NumericalError& e) {
+        std::cerr << fmt::format("jetpick: verify: numerical failure at step {}, time {:.6g} s: {}\n", e.step,
+                                 e.time, e.what());
+        return kNumerical;
+    }
+    bool allPassed = true;
+    json arr = json::array();
+    for (const auto& c : results) {
+        allPassed = allPassed && c.passed;
+        arr.push_back({{"name", c.name},
+                       {"measured", c.measured},
+                       {"expected", c.expected},
+                       {"tolerance", c.tolerance},
+                       {"unit", c.unit},
+                       {"passed", c.passed},
+                       {"detail", c.detail},
+                       {"wall_s", c.wallSeconds}});
+    }
+    if (asJson) std::cout << arr.dump(2) << "\n";
+    else {
+        size_t passed = 0;
+        for (const auto& c : results) passed += c.passed ? 1 : 0;
+        std::cout << fmt::format("{} passed, {} failed\n", passed, results.size() - passed);
+    }
+    return allPassed ? kOk : kVerifyFailed;
+}
+
+// ---------------------------------------------------------------------------------------------
+// jetpick bench
+
+int benchCommand(bool asJson, int threads, int size, int steps) {
+    if (!setThreads(threads)) return kBadInput;
+    if (size < 4 || size > 400 || steps < 1) {
+        std::cerr << "jetpick: bench: --size must be in 4..400 and --steps positive\n";
+        return kBadInput;
+    }
+    BenchOptions opt;
+    opt.cellsPerEdge = size;
+    opt.steps = steps;
+    const auto figures = benchRock(opt);
+    if (asJson) {
+        json j = json::object();
+        for (const auto& f : figures) j[f.name] = f.value;
+        j["version"] = versionJson();
+        std::cout << j.dump(2) << "\n";
+    } else {
+        for (const auto& f : figures) std::cout << fmt::format("{:<32} {:>14.6g} {}\n", f.name, f.value, f.unit);
+    }
+    return kOk;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"jetpick: rock cutting by a conical pick assisted by a high-pressure water jet"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("jetpick ") + JETPICK_GIT_HASH + (JETPICK_GIT_DIRTY ? "-dirty" : ""));
+
+    RunOptions run;
+    auto* runCmd = app.add_subcommand("run", "run one scene (the built-in default without a file)");
+    runCmd->add_option("scene", run.scene, "scene file (TOML)");
+    runCmd->add_option("--set", run.overrides, "override a scene key: key=value (file units)")->take_all();
+    runCmd->add_option("--out", run.out, "output folder (default runs/<timestamp>)");
+    runCmd->add_option("--threads", run.threads, "OpenMP threads (0: all)");
+    runCmd->add_flag("--quiet", run.quiet, "no progress output");
+
+    std::vector<std::string> verifyNames, verifyOverrides;
+    bool verifyList = false, verifyJson = false;
+    int verifyThreads = 0;
+    auto* verifyCmd = app.add_subcommand("verify", "run the built-in verification cases");
+    verifyCmd->add_option("names", verifyNames, "cases to run (default: all)");
+    verifyCmd->add_flag("--list", verifyList, "list the cases");
+    verifyCmd->add_flag("--json", verifyJson, "print a JSON array");
+    verifyCmd->add_option("--set", verifyOverrides, "override a scene key for the cases")->take_all();
+    verifyCmd->add_option("--threads", verifyThreads, "OpenMP threads (0: all)");
+
+    bool benchJson = false;
+    int benchThreads = 0, benchSize = 60, benchSteps = 100;
+    auto* benchCmd = app.add_subcommand("bench", "fixed-size throughput kernels");
+    benchCmd->add_flag("--json", benchJson, "print JSON");
+    benchCmd->add_option("--threads", benchThreads, "OpenMP threads (0: all)");
+    benchCmd->add_option("--size", benchSize, "rock block edge in cells (default 60: 216000 cells)");
+    benchCmd->add_option("--steps", benchSteps, "steps per repeat (default 100)");
+
+    bool printDefaults = false;
+    std::string checkFile;
+    auto* sceneCmd = app.add_subcommand("scene", "scene keys and checks");
+    sceneCmd->add_flag("--print-defaults", printDefaults, "print every key with its default, unit, range and doc");
+    sceneCmd->add_option("--check", checkFile, "check a scene file and print it resolved");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? kOk : kBadInput;
+    }
+
+    try {
+        if (runCmd->parsed()) {
+            for (int i = 0; i < argc; ++i) run.commandLine += (i ? " " : "") + std::string(argv[i]);
+            return runCommand(run);
+        }
+        if (verifyCmd->parsed())
+            return verifyCommand(verifyNames, verifyList, verifyJson, verifyOverrides, verifyThreads);
+        if (benchCmd->parsed()) return benchCommand(benchJson, benchThreads, benchSize, benchSteps);
+        if (sceneCmd->parsed()) {
+            if (!checkFile.empty()) {
+                SceneDesc scene;
+                if (!loadScene(checkFile, {}, scene)) return kBadInput;
+                std::cout << sceneToToml(scene, false);
+                return kOk;
+            }
+            if (printDefaults) {
+                std::cout << "# jetpick default scene: every key, its unit, allowed range and meaning.\n"
+                             "# Values are in the units named by the key (MPa, mm, deg) or SI otherwise.\n\n"
+                          << sceneToToml(SceneDesc{}, true);
+                return kOk;
+            }
+            std::cerr << "jetpick: scene: say --print-defaults or --check FILE\n";
+            return kBadInput;
+        }
+    } catch (const std::exception& e) {
+        std::cerr << "jetpick: internal error: " << e.what() << "\n";
+        return kNumerical;
+    }
+    return kOk;
+}

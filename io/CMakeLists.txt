@@ -1,0 +1,10 @@
+# Scene files, overrides and writers. The only library that touches files.
+add_library(jetpick_io
+  Output.cpp
+  Progress.cpp
+  SceneFile.cpp
+  VdbFile.cpp
+)
+target_include_directories(jetpick_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jetpick_io PUBLIC jetpick_core PRIVATE jetpick_warnings tomlplusplus::tomlplusplus
+                      OpenVDB::openvdb)
