@@ -22,17 +22,16 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
-#include <fmt/core.h>
-#include <nlohmann/json.hpp>
-#include <omp.h>
-#include <toml++/toml.h>
-
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <fmt/core.h>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <omp.h>
 #include <sstream>
+#include <toml++/toml.h>
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
@@ -72,8 +71,8 @@ json libraryVersions() {
             {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
             {"tomlplusplus", fmt::format("{}.{}.{}", TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH)},
             {"cli11", CLI11_VERSION},
-            {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
-                                          NLOHMANN_JSON_VERSION_PATCH)},
+            {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR,
+                                          NLOHMANN_JSON_VERSION_MINOR, NLOHMANN_JSON_VERSION_PATCH)},
             {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},
             {"openmp", _OPENMP}};
 }
@@ -113,10 +112,14 @@ struct RunOptions {
 };
 
 json energyJson(const EnergyAccount& e) {
-    return {{"external_work_J", e.externalWork},  {"internal_J", e.internal},
-            {"kinetic_J", e.kinetic},             {"dissipated_J", e.dissipated()},
-            {"eroded_J", e.eroded},               {"balance_error_rel", e.balanceErrorRel()},
-            {"plastic_and_crack_J", e.plasticCrack}, {"bulk_viscosity_J", e.viscous},
+    return {{"external_work_J", e.externalWork},
+            {"internal_J", e.internal},
+            {"kinetic_J", e.kinetic},
+            {"dissipated_J", e.dissipated()},
+            {"eroded_J", e.eroded},
+            {"balance_error_rel", e.balanceErrorRel()},
+            {"plastic_and_crack_J", e.plasticCrack},
+            {"bulk_viscosity_J", e.viscous},
             {"boundary_absorbed_J", e.boundary}};
 }
 
@@ -150,10 +153,11 @@ int runCommand(const RunOptions& opt) {
         SpecimenTest test(scene.specimen, scene.rock);
         RockModel& rock = test.rock();
         if (!opt.quiet)
-            std::cerr << fmt::format("jetpick: specimen {} test, {} cells, {} nodes, voxel {} mm, dt {:.3g} s, "
-                                     "{} threads -> {}\n",
-                                     scene.specimen.test, rock.numCells, rock.numNodes, scene.rock.voxelSize * 1e3,
-                                     rock.dt, threads, out);
+            std::cerr << fmt::format(
+                "jetpick: specimen {} test, {} cells, {} nodes, voxel {} mm, dt {:.3g} s, "
+                "{} threads -> {}\n",
+                scene.specimen.test, rock.numCells, rock.numNodes, scene.rock.voxelSize * 1e3, rock.dt,
+                threads, out);
 
         // 4. The loop: step, record the history, write snapshots.
         const size_t planned = std::max<size_t>(test.plannedSteps(), 1);
@@ -202,8 +206,8 @@ int runCommand(const RunOptions& opt) {
             }
         } catch (const NumericalError& e) {
             progress.finish("failed");
-            std::cerr << fmt::format("jetpick: numerical failure at step {}, time {:.6g} s: {}\n", e.step, e.time,
-                                     e.what());
+            std::cerr << fmt::format("jetpick: numerical failure at step {}, time {:.6g} s: {}\n", e.step,
+                                     e.time, e.what());
             // The last state, for a look at what went wrong.
             writeRockVtu(out + "/last_state.vtu", rock);
             json summary = {{"status", "failed"},
@@ -226,7 +230,8 @@ int runCommand(const RunOptions& opt) {
         if (scene.output.vdb) writeRockVdb(out + "/rock.vdb", rock);
         outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
         const double expectedPeak = test.tension() ? scene.rock.tensileStrength : scene.rock.ucs;
         json summary = {
             {"status", "completed"},
@@ -241,7 +246,8 @@ int runCommand(const RunOptions& opt) {
               {"dissipated_per_area_J_m2", test.dissipatedPerArea()},
               {"length_mm", test.length() * 1e3},
               {"cross_section_mm2", test.crossSection() * 1e6}}},
-            {"stress", {{"max_compressive_MPa", maxCompressive * 1e-6}, {"max_tensile_MPa", maxTensile * 1e-6}}},
+            {"stress",
+             {{"max_compressive_MPa", maxCompressive * 1e-6}, {"max_tensile_MPa", maxTensile * 1e-6}}},
             {"energy", energyJson(rock.energy)},
             {"rock",
              {{"cells", rock.numCells},
@@ -257,7 +263,8 @@ int runCommand(const RunOptions& opt) {
              {{"wall_s", wall},
               {"steps", rock.step},
               {"threads", threads},
-              {"rock_element_steps_per_s", rockSeconds > 0 ? double(rock.numCells) * double(rock.step) / rockSeconds : 0.0},
+              {"rock_element_steps_per_s",
+               rockSeconds > 0 ? double(rock.numCells) * double(rock.step) / rockSeconds : 0.0},
               {"per_module_s", {{"rock", rockSeconds}, {"output", outputSeconds}}}}},
             {"modules", {{"rock", true}, {"pick", false}, {"jet", false}}},
             {"version", versionJson()}};
@@ -265,10 +272,11 @@ int runCommand(const RunOptions& opt) {
         writeTextAtomic(out + "/manifest.json", manifest.dump(2) + "\n");
         writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n"); // last: marks the run complete
         if (!opt.quiet)
-            std::cout << fmt::format("{} test: peak {:.3f} MPa (expected {:.3f}), energy balance error {:.2e}, "
-                                     "wall {:.1f} s\n",
-                                     scene.specimen.test, test.peakStress() * 1e-6, expectedPeak * 1e-6,
-                                     rock.energy.balanceErrorRel(), wall);
+            std::cout << fmt::format(
+                "{} test: peak {:.3f} MPa (expected {:.3f}), energy balance error {:.2e}, "
+                "wall {:.1f} s\n",
+                scene.specimen.test, test.peakStress() * 1e-6, expectedPeak * 1e-6,
+                rock.energy.balanceErrorRel(), wall);
         return kOk;
     } catch (const IoError& e) {
         std::cerr << "jetpick: I/O error: " << e.what() << "\n";
@@ -311,10 +319,12 @@ int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson,
             results.insert(results.end(), r.begin(), r.end());
             if (!asJson)
                 for (const auto& c : r)
-                    std::cout << fmt::format("{:<22} {:>13.6g} {:<6} expected {:>11.6g} +- {:<9.3g} {}  ({:.1f} s) {}\n",
-                                             c.name, c.measured, c.unit, c.expected, c.tolerance,
-                                             c.passed ? "PASS" : "FAIL", c.wallSeconds, c.detail)
-                              << std::flush;
+                    std::cout
+                        << fmt::format(
+                               "{:<22} {:>13.6g} {:<6} expected {:>11.6g} +- {:<9.3g} {}  ({:.1f} s) {}\n",
+                               c.name, c.measured, c.unit, c.expected, c.tolerance,
+                               c.passed ? "PASS" : "FAIL", c.wallSeconds, c.detail)
+                        << std::flush;
         }
     } catch (const NumericalError& e) {
         std::cerr << fmt::format("jetpick: verify: numerical failure at step {}, time {:.6g} s: {}\n", e.step,
@@ -334,7 +344,8 @@ int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson,
                        {"detail", c.detail},
                        {"wall_s", c.wallSeconds}});
     }
-    if (asJson) std::cout << arr.dump(2) << "\n";
+    if (asJson)
+        std::cout << arr.dump(2) << "\n";
     else {
         size_t passed = 0;
         for (const auto& c : results) passed += c.passed ? 1 : 0;
@@ -362,7 +373,8 @@ int benchCommand(bool asJson, int threads, int size, int steps) {
         j["version"] = versionJson();
         std::cout << j.dump(2) << "\n";
     } else {
-        for (const auto& f : figures) std::cout << fmt::format("{:<32} {:>14.6g} {}\n", f.name, f.value, f.unit);
+        for (const auto& f : figures)
+            std::cout << fmt::format("{:<32} {:>14.6g} {}\n", f.name, f.value, f.unit);
     }
     return kOk;
 }
@@ -372,7 +384,8 @@ int benchCommand(bool asJson, int threads, int size, int steps) {
 int main(int argc, char** argv) {
     CLI::App app{"jetpick: rock cutting by a conical pick assisted by a high-pressure water jet"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", std::string("jetpick ") + JETPICK_GIT_HASH + (JETPICK_GIT_DIRTY ? "-dirty" : ""));
+    app.set_version_flag("--version",
+                         std::string("jetpick ") + JETPICK_GIT_HASH + (JETPICK_GIT_DIRTY ? "-dirty" : ""));
 
     RunOptions run;
     auto* runCmd = app.add_subcommand("run", "run one scene (the built-in default without a file)");
@@ -403,7 +416,8 @@ int main(int argc, char** argv) {
     bool printDefaults = false;
     std::string checkFile;
     auto* sceneCmd = app.add_subcommand("scene", "scene keys and checks");
-    sceneCmd->add_flag("--print-defaults", printDefaults, "print every key with its default, unit, range and doc");
+    sceneCmd->add_flag("--print-defaults", printDefaults,
+                       "print every key with its default, unit, range and doc");
     sceneCmd->add_option("--check", checkFile, "check a scene file and print it resolved");
 
     try {

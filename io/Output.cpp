@@ -64,7 +64,8 @@ std::string vtkBlock(const std::vector<T>& values) {
 }
 
 template <class T>
-void dataArray(std::ostream& os, const char* type, const char* name, int components, const std::vector<T>& v) {
+void dataArray(std::ostream& os, const char* type, const char* name, int components,
+               const std::vector<T>& v) {
     os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\"";
     if (components > 1) os << " NumberOfComponents=\"" << components << "\"";
     os << " format=\"binary\">\n          " << vtkBlock(v) << "\n        </DataArray>\n";
@@ -106,9 +107,11 @@ void writeRockVtu(const std::string& path, const RockModel& m) {
     }
     std::ostringstream os;
     os << "<?xml version=\"1.0\"?>\n"
-       << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
+       << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+          "header_type=\"UInt32\">\n"
        << "  <UnstructuredGrid>\n"
-       << "    <Piece NumberOfPoints=\"" << points.size() / 3 << "\" NumberOfCells=\"" << types.size() << "\">\n"
+       << "    <Piece NumberOfPoints=\"" << points.size() / 3 << "\" NumberOfCells=\"" << types.size()
+       << "\">\n"
        << "      <Points>\n";
     dataArray(os, "Float32", "Points", 3, points);
     os << "      </Points>\n      <Cells>\n";

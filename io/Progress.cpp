@@ -1,10 +1,9 @@
 #include "Progress.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <unistd.h>
 
 namespace jetpick {
 
@@ -12,14 +11,16 @@ std::string formatDuration(double s) {
     if (!std::isfinite(s) || s < 0) return "?";
     const long t = std::lround(s);
     char buf[32];
-    if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-    else std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+    if (t >= 3600)
+        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+    else
+        std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
     return buf;
 }
 
-Progress::Progress(std::string label, bool quiet) :
-    mLabel(std::move(label)), mQuiet(quiet), mTerminal(isatty(STDERR_FILENO) == 1),
-    mStart(std::chrono::steady_clock::now()), mLastDraw(mStart) {}
+Progress::Progress(std::string label, bool quiet)
+    : mLabel(std::move(label)), mQuiet(quiet), mTerminal(isatty(STDERR_FILENO) == 1),
+      mStart(std::chrono::steady_clock::now()), mLastDraw(mStart) {}
 
 void Progress::update(double fraction, const std::string& status) {
     if (mQuiet) return;
@@ -41,8 +42,8 @@ void Progress::update(double fraction, const std::string& status) {
         const int width = 30, filled = static_cast<int>(width * fraction);
         std::string bar(static_cast<size_t>(std::max(0, filled)), '#');
         bar.resize(width, '.');
-        std::fprintf(stderr, "\r%s [%s] %3d%%  elapsed %s  ETA %s  %s\033[K", mLabel.c_str(), bar.c_str(), pct,
-                     formatDuration(elapsed).c_str(), formatDuration(eta).c_str(), status.c_str());
+        std::fprintf(stderr, "\r%s [%s] %3d%%  elapsed %s  ETA %s  %s\033[K", mLabel.c_str(), bar.c_str(),
+                     pct, formatDuration(elapsed).c_str(), formatDuration(eta).c_str(), status.c_str());
     } else {
         std::fprintf(stderr, "%s: %3d%%  elapsed %s  ETA %s  %s\n", mLabel.c_str(), pct,
                      formatDuration(elapsed).c_str(), formatDuration(eta).c_str(), status.c_str());

@@ -8,7 +8,7 @@
 namespace jetpick {
 
 class Progress {
-public:
+  public:
     Progress(std::string label, bool quiet);
     /// `fraction` in [0, 1]; `status` is a short text shown after the bar. Throttled: cheap to call
     /// every step.
@@ -16,7 +16,7 @@ public:
     /// Ends the bar with a final line.
     void finish(const std::string& message);
 
-private:
+  private:
     std::string mLabel;
     bool mQuiet, mTerminal;
     std::chrono::steady_clock::time_point mStart, mLastDraw;

@@ -2,12 +2,11 @@
 
 #include "sim/ParamTable.h"
 
-#include <toml++/toml.h>
-
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <toml++/toml.h>
 
 namespace jetpick {
 namespace {
@@ -22,7 +21,9 @@ std::string describe(const std::string& file, int line, const std::string& key, 
     return os.str();
 }
 
-int lineOf(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
+int lineOf(const toml::node& node) {
+    return static_cast<int>(node.source().begin.line);
+}
 
 /// toml++ 3.3 (Debian 12) can crash on malformed UTF-8, and scene files need nothing but ASCII:
 /// reject any other byte before the parser sees it.
@@ -42,24 +43,36 @@ void rejectNonAscii(const std::string& text, const std::string& name) {
 
 std::string typeName(const toml::node& n) {
     switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    default: return "a date or time";
+    case toml::node_type::string:
+        return "a string";
+    case toml::node_type::integer:
+        return "an integer";
+    case toml::node_type::floating_point:
+        return "a number";
+    case toml::node_type::boolean:
+        return "a boolean";
+    case toml::node_type::table:
+        return "a table";
+    case toml::node_type::array:
+        return "an array";
+    default:
+        return "a date or time";
     }
 }
 
 /// Sets one parameter from a TOML value; `file`/`line` for messages.
-void assign(SceneDesc& scene, const ParamSpec& p, const toml::node& value, const std::string& file, int line) {
+void assign(SceneDesc& scene, const ParamSpec& p, const toml::node& value, const std::string& file,
+            int line) {
     switch (p.kind) {
     case ParamKind::Real: {
         double v;
-        if (auto i = value.as_integer()) v = double(i->get());
-        else if (auto f = value.as_floating_point()) v = f->get();
-        else throw InputError(file, line, p.key, "expected a number (" + std::string(p.unit) + "), got " + typeName(value));
+        if (auto i = value.as_integer())
+            v = double(i->get());
+        else if (auto f = value.as_floating_point())
+            v = f->get();
+        else
+            throw InputError(file, line, p.key,
+                             "expected a number (" + std::string(p.unit) + "), got " + typeName(value));
         if (auto why = p.checkReal(v); !why.empty()) throw InputError(file, line, p.key, why);
         *p.real(scene) = v * p.toSI;
         return;
@@ -79,7 +92,9 @@ void assign(SceneDesc& scene, const ParamSpec& p, const toml::node& value, const
     }
     case ParamKind::Choice: {
         auto s = value.as_string();
-        if (!s) throw InputError(file, line, p.key, "expected a string, " + p.rangeText() + ", got " + typeName(value));
+        if (!s)
+            throw InputError(file, line, p.key,
+                             "expected a string, " + p.rangeText() + ", got " + typeName(value));
         if (auto why = p.checkChoice(s->get()); !why.empty()) throw InputError(file, line, p.key, why);
         *p.choice(scene) = s->get();
         return;
@@ -103,7 +118,8 @@ void readTable(SceneDesc& scene, const toml::table& table, const std::string& pr
             bool known = false;
             for (const ParamSpec& p : paramTable())
                 if (std::string(p.key).rfind(key + ".", 0) == 0) known = true;
-            if (!known) throw InputError(file, line, key, "unknown section; run 'jetpick scene --print-defaults'");
+            if (!known)
+                throw InputError(file, line, key, "unknown section; run 'jetpick scene --print-defaults'");
             readTable(scene, *sub, key, file, lines);
             continue;
         }
@@ -125,7 +141,8 @@ void checkRelations(const SceneDesc& s, const std::string& origin, const KeyLine
             fail("specimen.length_mm", "the specimen must be at least two voxels (rock.voxel_mm) long");
         if (s.specimen.width < 0.5 * s.rock.voxelSize)
             fail("specimen.width_mm", "the specimen must be at least one voxel (rock.voxel_mm) wide");
-        const double cells = (s.specimen.length / s.rock.voxelSize) * std::pow(s.specimen.width / s.rock.voxelSize, 2);
+        const double cells =
+            (s.specimen.length / s.rock.voxelSize) * std::pow(s.specimen.width / s.rock.voxelSize, 2);
         if (cells > 5.0e7) fail("rock.voxel_mm", "the specimen would need more than 5e7 cells");
     }
     // The crack band needs a softening branch that does not snap back within one cell.
@@ -138,8 +155,8 @@ void checkRelations(const SceneDesc& s, const std::string& origin, const KeyLine
 
 } // namespace
 
-InputError::InputError(std::string f, int l, std::string k, const std::string& message) :
-    std::runtime_error(describe(f, l, k, message)), file(std::move(f)), line(l), key(std::move(k)) {}
+InputError::InputError(std::string f, int l, std::string k, const std::string& message)
+    : std::runtime_error(describe(f, l, k, message)), file(std::move(f)), line(l), key(std::move(k)) {}
 
 SceneDesc parseSceneText(const std::string& text, const std::string& name) {
     rejectNonAscii(text, name);
@@ -174,20 +191,24 @@ void applyOverride(SceneDesc& scene, const std::string& assignment, int index) {
     std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
     rejectNonAscii(assignment, origin);
     const ParamSpec* p = findParam(key);
-    if (!p) throw InputError(origin, 0, key, "unknown key; run 'jetpick scene --print-defaults' for the keys");
+    if (!p)
+        throw InputError(origin, 0, key, "unknown key; run 'jetpick scene --print-defaults' for the keys");
     // A choice may be given bare (jet.mode=JCP); everything else is a TOML value.
     if (p->kind == ParamKind::Choice && (value.empty() || value.front() != '"')) value = "\"" + value + "\"";
     toml::table t;
     try {
         t = toml::parse("v = " + value, origin);
     } catch (const toml::parse_error& e) {
-        throw InputError(origin, 0, key, "cannot read value '" + assignment.substr(eq + 1) +
-                                             "': " + std::string(e.description()));
+        throw InputError(origin, 0, key,
+                         "cannot read value '" + assignment.substr(eq + 1) +
+                             "': " + std::string(e.description()));
     }
     assign(scene, *p, *t.get("v"), origin, 0);
 }
 
-void validateScene(const SceneDesc& s, const std::string& origin) { checkRelations(s, origin, {}); }
+void validateScene(const SceneDesc& s, const std::string& origin) {
+    checkRelations(s, origin, {});
+}
 
 std::string sceneToToml(const SceneDesc& scene, bool documented) {
     std::ostringstream os;

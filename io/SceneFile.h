@@ -13,7 +13,7 @@
 namespace jetpick {
 
 class InputError : public std::runtime_error {
-public:
+  public:
     InputError(std::string file, int line, std::string key, const std::string& message);
     std::string file; ///< path, or "--set" for an override
     int line;         ///< 1-based; 0 when unknown

@@ -1,9 +1,8 @@
 // rock.vdb writer and reader. The only io/ file that includes OpenVDB (slow to compile).
 #include "Output.h"
 
-#include <openvdb/openvdb.h>
-
 #include <filesystem>
+#include <openvdb/openvdb.h>
 
 namespace jetpick {
 
@@ -87,6 +86,8 @@ size_t readVdbActiveCount(const std::string& path, const std::string& name) {
     return static_cast<size_t>(readGrid(path, name)->activeVoxelCount());
 }
 
-std::string vdbLibraryVersion() { return OPENVDB_LIBRARY_VERSION_STRING; }
+std::string vdbLibraryVersion() {
+    return OPENVDB_LIBRARY_VERSION_STRING;
+}
 
 } // namespace jetpick

@@ -1,6 +1,27 @@
 include(Catch)
 add_executable(jetpick_tests
   main.cpp
+  test_hex.cpp
+  test_io.cpp
+  test_material.cpp
+  test_scene.cpp
+  test_solver.cpp
+  test_verify.cpp
 )
-target_link_libraries(jetpick_tests PRIVATE jetpick_core jetpick_io jetpick_warnings Catch2::Catch2)
+target_link_libraries(jetpick_tests PRIVATE jetpick_core jetpick_io jetpick_warnings Catch2::Catch2
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(jetpick_tests PRIVATE JETPICK_BINARY="$<TARGET_FILE:jetpick>"
+                                                 JETPICK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(jetpick_tests jetpick)
+# [slow] cases stay out of the default run: `ctest -L slow` or `jetpick_tests [slow]` runs them.
 catch_discover_tests(jetpick_tests TEST_SPEC "~[slow]")
+
+# Formatting is part of the test run: the committed .clang-format is the style.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  file(GLOB_RECURSE _sources CONFIGURE_DEPENDS
+       ${CMAKE_SOURCE_DIR}/core/*.h ${CMAKE_SOURCE_DIR}/core/*.cpp
+       ${CMAKE_SOURCE_DIR}/io/*.h ${CMAKE_SOURCE_DIR}/io/*.cpp
+       ${CMAKE_SOURCE_DIR}/drivers/*.cpp ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_test(NAME clang-format COMMAND ${CLANG_FORMAT} --dry-run --Werror ${_sources})
+endif()

@@ -18,18 +18,33 @@ namespace jetpick::hex {
 constexpr int kNodes = 8;
 constexpr int kModes = 4;
 
-constexpr double xi(int a) { return (a & 1) ? 1.0 : -1.0; }
-constexpr double eta(int a) { return (a & 2) ? 1.0 : -1.0; }
-constexpr double zeta(int a) { return (a & 4) ? 1.0 : -1.0; }
+constexpr double xi(int a) {
+    return (a & 1) ? 1.0 : -1.0;
+}
+constexpr double eta(int a) {
+    return (a & 2) ? 1.0 : -1.0;
+}
+constexpr double zeta(int a) {
+    return (a & 4) ? 1.0 : -1.0;
+}
 
 /// Hourglass base vector k (0..3) at local node a.
 constexpr double gamma(int k, int a) {
-    return k == 0 ? eta(a) * zeta(a) : k == 1 ? xi(a) * zeta(a) : k == 2 ? xi(a) * eta(a) : xi(a) * eta(a) * zeta(a);
+    return k == 0   ? eta(a) * zeta(a)
+           : k == 1 ? xi(a) * zeta(a)
+           : k == 2 ? xi(a) * eta(a)
+                    : xi(a) * eta(a) * zeta(a);
 }
 
 /// Offset of local node a from the cell's lowest corner.
-constexpr int offX(int a) { return a & 1; }
-constexpr int offY(int a) { return (a >> 1) & 1; }
-constexpr int offZ(int a) { return (a >> 2) & 1; }
+constexpr int offX(int a) {
+    return a & 1;
+}
+constexpr int offY(int a) {
+    return (a >> 1) & 1;
+}
+constexpr int offZ(int a) {
+    return (a >> 2) & 1;
+}
 
 } // namespace jetpick::hex

@@ -35,22 +35,22 @@ struct Sym6 {
 
 /// Constants of the rock model, SI, derived once from the scene (see makeRockMaterial()).
 struct RockMaterial {
-    double density = 0;      ///< physical density, kg/m^3
-    double youngs = 0;       ///< Pa
-    double poisson = 0;      ///< -
-    double bulk = 0;         ///< K, Pa
-    double shear = 0;        ///< G, Pa
-    double lambda = 0;       ///< Lame lambda, Pa
-    double pWaveModulus = 0; ///< lambda + 2G, Pa
-    double beta = 0;         ///< DP friction coefficient, -
-    double betaPsi = 0;      ///< DP dilation coefficient, -
-    double kappa0 = 0;       ///< initial DP cohesion term, Pa
-    double kappaResidual = 0; ///< residual DP cohesion term, Pa
-    double softeningStrain = 0; ///< equivalent plastic strain at residual cohesion, -
-    double tensileStrength = 0; ///< sigma_t, Pa
-    double fractureEnergy = 0;  ///< G_f, J/m^2
-    double crackStrainFull = 0; ///< eps_f = 2 G_f / (sigma_t h) for the cell edge h, -
-    double erosionDamage = 0;   ///< -
+    double density = 0;              ///< physical density, kg/m^3
+    double youngs = 0;               ///< Pa
+    double poisson = 0;              ///< -
+    double bulk = 0;                 ///< K, Pa
+    double shear = 0;                ///< G, Pa
+    double lambda = 0;               ///< Lame lambda, Pa
+    double pWaveModulus = 0;         ///< lambda + 2G, Pa
+    double beta = 0;                 ///< DP friction coefficient, -
+    double betaPsi = 0;              ///< DP dilation coefficient, -
+    double kappa0 = 0;               ///< initial DP cohesion term, Pa
+    double kappaResidual = 0;        ///< residual DP cohesion term, Pa
+    double softeningStrain = 0;      ///< equivalent plastic strain at residual cohesion, -
+    double tensileStrength = 0;      ///< sigma_t, Pa
+    double fractureEnergy = 0;       ///< G_f, J/m^2
+    double crackStrainFull = 0;      ///< eps_f = 2 G_f / (sigma_t h) for the cell edge h, -
+    double erosionDamage = 0;        ///< -
     double erosionPlasticStrain = 0; ///< -
 };
 
@@ -86,7 +86,9 @@ inline RockMaterial makeRockMaterial(double density, double youngs, double poiss
     return m;
 }
 
-inline double trace(const Sym6& s) { return s.xx + s.yy + s.zz; }
+inline double trace(const Sym6& s) {
+    return s.xx + s.yy + s.zz;
+}
 
 /// sqrt(J2) of a stress.
 inline double sqrtJ2(const Sym6& s) {
@@ -274,7 +276,8 @@ inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de,
     // Fast exit for the common elastic state (both surfaces checked with cheap invariants).
     const double I1 = trace(s);
     const double q = sqrtJ2(s);
-    if (m.beta * I1 + q <= dpKappa(m, epsP, strength) && principalsAtMost(s, tensileLimit(m, crack, strength)))
+    if (m.beta * I1 + q <= dpKappa(m, epsP, strength) &&
+        principalsAtMost(s, tensileLimit(m, crack, strength)))
         return false;
     // Alternate the two returns until the Rankine return leaves the stress alone; a Rankine
     // return can push the stress back outside the cone when the other principals are compressive.
@@ -286,7 +289,9 @@ inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de,
 }
 
 /// Tensile damage of a cell, in [0, 1].
-inline double tensileDamage(const RockMaterial& m, double crack) { return std::min(crack / m.crackStrainFull, 1.0); }
+inline double tensileDamage(const RockMaterial& m, double crack) {
+    return std::min(crack / m.crackStrainFull, 1.0);
+}
 
 /// Damage shown to the user: the larger of tensile damage and the cohesion lost to plastic softening.
 inline double damage(const RockMaterial& m, double epsP, double crack) {

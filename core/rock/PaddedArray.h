@@ -19,7 +19,7 @@ template <class T>
 class PaddedArray {
     static_assert(std::is_trivially_copyable_v<T>, "PaddedArray holds plain numbers");
 
-public:
+  public:
     PaddedArray() = default;
     PaddedArray(size_t n, int slot, T value = T{}) { assign(n, slot, value); }
     ~PaddedArray() { std::free(mRaw); }
@@ -56,7 +56,7 @@ public:
     T& operator[](size_t i) { return mData[i]; }
     const T& operator[](size_t i) const { return mData[i]; }
 
-private:
+  private:
     void copyFrom(const PaddedArray& o) {
         assign(o.mSize, o.mSlot);
         if (o.mSize) std::memcpy(mData, o.mData, o.mSize * sizeof(T));

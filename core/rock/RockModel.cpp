@@ -10,9 +10,12 @@
 namespace jetpick {
 namespace {
 
-constexpr size_t kBlock = 512; // cells or nodes per reduction block (and per OpenMP work item)
+constexpr size_t kBlock = 512;  // cells or nodes per reduction block (and per OpenMP work item)
+constexpr size_t kCellSums = 5; // per block: dissipation, viscous work, erosions, hourglass, ahead work
 
-size_t numBlocks(size_t n) { return (n + kBlock - 1) / kBlock; }
+size_t numBlocks(size_t n) {
+    return (n + kBlock - 1) / kBlock;
+}
 
 /// Read-only view of what the node gather needs.
 struct GatherView {
@@ -53,7 +56,8 @@ inline void gatherNode(const GatherView& g, size_t n, double& fx, double& fy, do
         ty += sxy * X + (g.syy[e] + q) * Y + syz * Z;
         tz += sxz * X + syz * Y + (g.szz[e] + q) * Z;
         const float* Q = g.hg + 12 * e;
-        const double G0 = hex::gamma(0, a), G1 = hex::gamma(1, a), G2 = hex::gamma(2, a), G3 = hex::gamma(3, a);
+        const double G0 = hex::gamma(0, a), G1 = hex::gamma(1, a), G2 = hex::gamma(2, a),
+                     G3 = hex::gamma(3, a);
         hx += G0 * Q[0] + G1 * Q[1] + G2 * Q[2] + G3 * Q[3];
         hy += G0 * Q[4] + G1 * Q[5] + G2 * Q[6] + G3 * Q[7];
         hz += G0 * Q[8] + G1 * Q[9] + G2 * Q[10] + G3 * Q[11];
@@ -109,7 +113,9 @@ double hourglassStiffness(const RockMaterial& mat, const RockDynamics& dyn) {
     return dyn.hourglassCoefficient * mat.pWaveModulus * dyn.voxel / 8.0;
 }
 
-double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) { return mat.density * dyn.massScaling; }
+double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) {
+    return mat.density * dyn.massScaling;
+}
 
 [[noreturn]] void reportNonFinite(const RockModel& m) {
     std::ostringstream os;
@@ -121,10 +127,11 @@ double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) { return 
             throw NumericalError(os.str(), m.step, m.time);
         }
     for (size_t e = 0; e < m.numCells; ++e)
-        if (!std::isfinite(m.sxx[e] + m.syy[e] + m.szz[e] + m.sxy[e] + m.syz[e] + m.sxz[e] + m.plasticStrain[e] +
-                           m.crackStrain[e])) {
+        if (!std::isfinite(m.sxx[e] + m.syy[e] + m.szz[e] + m.sxy[e] + m.syz[e] + m.sxz[e] +
+                           m.plasticStrain[e] + m.crackStrain[e])) {
             const Ijk& p = m.topology.nodeIjk[m.topology.cellNodes[8 * e]];
-            os << "rock: non-finite stress in cell " << e << " (voxel " << p.i << "," << p.j << "," << p.k << ")";
+            os << "rock: non-finite stress in cell " << e << " (voxel " << p.i << "," << p.j << "," << p.k
+               << ")";
             throw NumericalError(os.str(), m.step, m.time);
         }
     os << "rock: non-finite energy sum";
@@ -146,7 +153,8 @@ std::vector<double> cellStiffnessMatrix(const RockMaterial& material, const Rock
 }
 
 namespace {
-void timeStepBounds(const RockMaterial& mat, const RockDynamics& dyn, double& critical, double& withViscosity) {
+void timeStepBounds(const RockMaterial& mat, const RockDynamics& dyn, double& critical,
+                    double& withViscosity) {
     const double rho = scaledDensity(mat, dyn);
     const double c = std::sqrt(mat.pWaveModulus / rho);
     const double viscous = dyn.bulkViscosity * rho * c * dyn.voxel;
@@ -219,7 +227,7 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
     m->invMassByCount[0] = 0.0;
     for (int c = 1; c <= 8; ++c) m->invMassByCount[c] = 1.0 / (c * nodeShare);
 
-    m->cellBlockSums.assign(3 * numBlocks(m->numCells), 0.0);
+    m->cellBlockSums.assign(kCellSums * numBlocks(m->numCells), 0.0);
     m->nodeBlockSums.assign(numBlocks(m->numNodes), 0.0);
     return m;
 }
@@ -243,25 +251,31 @@ void nodePhase(RockModel& m) {
 #pragma omp parallel for schedule(static)
     for (size_t b = 0; b < nb; ++b) {
         const size_t end = std::min(nn, (b + 1) * kBlock);
-        double kinetic2 = 0; // 2 x kinetic energy over the block, also the finiteness probe
+        // 2 x kinetic energy at the whole step, m v(n - 1/2) . v(n + 1/2): with the stored energy
+        // at step n it is the energy leapfrog conserves exactly for a linear system. Also the
+        // finiteness probe.
+        double kinetic2 = 0;
         for (size_t n = b * kBlock; n < end; ++n) {
             double fx, fy, fz;
             gatherNode(g, n, fx, fy, fz);
             const double w = dt * invMass[count[n]];
-            vx[n] += w * fx;
-            vy[n] += w * fy;
-            vz[n] += w * fz;
+            const double ox = vx[n], oy = vy[n], oz = vz[n];
+            vx[n] = ox + w * fx;
+            vy[n] = oy + w * fy;
+            vz[n] = oz + w * fz;
             ux[n] += dt * vx[n];
             uy[n] += dt * vy[n];
             uz[n] += dt * vz[n];
-            kinetic2 += count[n] * (vx[n] * vx[n] + vy[n] * vy[n] + vz[n] * vz[n]);
+            kinetic2 += count[n] * (ox * vx[n] + oy * vy[n] + oz * vz[n]);
         }
         blockSum[b] = 0.5 * nodeShare * kinetic2;
     }
 }
 
-void boundaryPhase(RockModel& m) {
+/// Returns the change of the whole-step kinetic energy caused by the boundary conditions.
+double boundaryPhase(RockModel& m) {
     const GatherView g = gatherView(m);
+    double kineticFix = 0.0;
     const double dt = m.dt, nodeShare = m.cellMass / 8.0;
     double* u[3] = {m.ux.data(), m.uy.data(), m.uz.data()};
     double* v[3] = {m.vx.data(), m.vy.data(), m.vz.data()};
@@ -280,6 +294,7 @@ void boundaryPhase(RockModel& m) {
             const double vOld = vi - dt * fi / mass;
             const double r = mass * (vNew - vOld) / dt - fi;
             u[b.component][n] += dt * (vNew - vi);
+            kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
             vi = vNew;
             reaction += r;
             work += r * 0.5 * (vNew + vOld) * dt;
@@ -300,12 +315,14 @@ void boundaryPhase(RockModel& m) {
             const double a = 0.5 * d.c[i] * dt / mass;
             const double vNew = (vOld * (1.0 - a) + dt * f[i] / mass) / (1.0 + a);
             u[i][d.node] += dt * (vNew - vi);
+            kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
             vi = vNew;
             const double vMid = 0.5 * (vOld + vNew);
             absorbed += d.c[i] * vMid * vMid * dt;
         }
     }
     m.energy.boundary += absorbed;
+    return kineticFix;
 }
 
 void cellPhase(RockModel& m) {
@@ -313,7 +330,8 @@ void cellPhase(RockModel& m) {
     const double gradScale = dt / (4.0 * h); // velocity sums -> strain increment
     const double volume = h * h * h;
     const double hgK = m.hourglassStiffness;
-    const double viscous = m.dynamics.bulkViscosity * scaledDensity(m.material, m.dynamics) * m.pWaveSpeed * h;
+    const double viscous =
+        m.dynamics.bulkViscosity * scaledDensity(m.material, m.dynamics) * m.pWaveSpeed * h;
     const RockMaterial& mat = m.material;
     const uint32_t* cellNodes = m.topology.cellNodes.data();
     const double *ux = m.ux.data(), *uy = m.uy.data(), *uz = m.uz.data();
@@ -333,7 +351,7 @@ void cellPhase(RockModel& m) {
 #pragma omp parallel for schedule(static)
     for (size_t b = 0; b < nb; ++b) {
         const size_t end = std::min(nc, (b + 1) * kBlock);
-        double dissipated = 0, viscousWork = 0, erosions = 0;
+        double dissipated = 0, viscousWork = 0, erosions = 0, hgEnergy = 0, aheadWork = 0;
         for (size_t e = b * kBlock; e < end; ++e) {
             if (status[e] != static_cast<uint8_t>(CellStatus::Active)) continue;
             const uint32_t* nd = cellNodes + hex::kNodes * e;
@@ -355,8 +373,13 @@ void cellPhase(RockModel& m) {
                 }
             }
             float* Q = hg + 12 * e;
+            // Hourglass energy at step n, 1/2 Q(n)^2 / k: with the whole-step kinetic energy of the
+            // node phase it is what leapfrog conserves (see nodePhase).
             for (int i = 0; i < 3; ++i)
-                for (int k = 0; k < 4; ++k) Q[4 * i + k] = static_cast<float>(hgK * H[i][k]);
+                for (int k = 0; k < 4; ++k) {
+                    hgEnergy += 0.5 * double(Q[4 * i + k]) * Q[4 * i + k];
+                    Q[4 * i + k] = static_cast<float>(hgK * H[i][k]);
+                }
 
             Sym6 de;
             de.xx = gradScale * L[0][0];
@@ -367,8 +390,12 @@ void cellPhase(RockModel& m) {
             de.xz = 0.5 * gradScale * (L[0][2] + L[2][0]);
             const double trDe = de.xx + de.yy + de.zz;
             const double q = viscous * trDe / dt;
+            // Work of the bulk viscous stress that acted in this step's node phase (set from the
+            // previous rate) over the mean of the previous and the current rates: the same
+            // quantity the node forces put into the kinetic energy.
+            const double qOld = bulk[e];
+            viscousWork += 0.5 * qOld * (viscous > 0 ? qOld * dt / viscous + trDe : 0.0);
             bulk[e] = static_cast<float>(q);
-            viscousWork += q * trDe;
 
             Sym6 s{sxx[e], syy[e], szz[e], sxy[e], syz[e], sxz[e]};
             const Sym6 old = s;
@@ -379,12 +406,15 @@ void cellPhase(RockModel& m) {
             sxy[e] = s.xy;
             syz[e] = s.yz;
             sxz[e] = s.xz;
+            // This step's stress work, not yet seen by the node forces: elastic energy plus
+            // dissipation at step n are those after this update minus this work.
+            const double work =
+                0.5 * ((old.xx + s.xx) * de.xx + (old.yy + s.yy) * de.yy + (old.zz + s.zz) * de.zz +
+                       2.0 * ((old.xy + s.xy) * de.xy + (old.yz + s.yz) * de.yz + (old.xz + s.xz) * de.xz));
+            aheadWork += work;
             if (plastic) {
                 // Dissipation = stress work - change of stored elastic energy (exact for the
                 // elastic part, so only computed when a return happened).
-                const double work = 0.5 * ((old.xx + s.xx) * de.xx + (old.yy + s.yy) * de.yy + (old.zz + s.zz) * de.zz +
-                                           2.0 * ((old.xy + s.xy) * de.xy + (old.yz + s.yz) * de.yz +
-                                                  (old.xz + s.xz) * de.xz));
                 dissipated += work - (elasticEnergyDensity(mat, s) - elasticEnergyDensity(mat, old));
                 if (crack[e] >= erodeCrack || epsP[e] >= erodePlastic) {
                     status[e] = 2; // erosion pending, handled in erosionPhase
@@ -392,9 +422,12 @@ void cellPhase(RockModel& m) {
                 }
             }
         }
-        blockSum[3 * b] = dissipated * volume;
-        blockSum[3 * b + 1] = viscousWork * volume;
-        blockSum[3 * b + 2] = erosions;
+        double* sums = blockSum + kCellSums * b;
+        sums[0] = dissipated * volume;
+        sums[1] = viscousWork * volume;
+        sums[2] = erosions;
+        sums[3] = hgK > 0 ? hgEnergy / hgK : 0.0;
+        sums[4] = aheadWork * volume;
     }
 }
 
@@ -403,13 +436,14 @@ void erosionPhase(RockModel& m) {
     const double nodeShare = m.cellMass / 8.0;
     const double volume = std::pow(m.dynamics.voxel, 3);
     for (size_t b = 0; b < nb; ++b) {
-        if (m.cellBlockSums[3 * b + 2] == 0.0) continue;
+        if (m.cellBlockSums[kCellSums * b + 2] == 0.0) continue;
         const size_t end = std::min(m.numCells, (b + 1) * kBlock);
         for (size_t e = b * kBlock; e < end; ++e) {
             if (m.status[e] != 2) continue;
             const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
             double hgEnergy = 0.0;
-            for (int i = 0; i < 12; ++i) hgEnergy += 0.5 * double(m.hourglass[12 * e + i]) * m.hourglass[12 * e + i];
+            for (int i = 0; i < 12; ++i)
+                hgEnergy += 0.5 * double(m.hourglass[12 * e + i]) * m.hourglass[12 * e + i];
             m.energy.eroded += elasticEnergyDensity(m.material, s) * volume + hgEnergy / m.hourglassStiffness;
             m.sxx[e] = m.syy[e] = m.szz[e] = m.sxy[e] = m.syz[e] = m.sxz[e] = 0.0;
             for (int i = 0; i < 12; ++i) m.hourglass[12 * e + i] = 0.0f;
@@ -433,38 +467,42 @@ void erosionPhase(RockModel& m) {
 
 void rockStep(RockModel& m) {
     nodePhase(m);
-    boundaryPhase(m);
+    const double kineticFix = boundaryPhase(m);
     cellPhase(m);
     erosionPhase(m);
     m.time += m.dt;
     ++m.step;
 
-    double kinetic = 0, dissipated = 0, viscous = 0;
+    double kinetic = 0, dissipated = 0, viscous = 0, hourglass = 0, ahead = 0;
     for (double s : m.nodeBlockSums) kinetic += s;
     const size_t nb = numBlocks(m.numCells);
     for (size_t b = 0; b < nb; ++b) {
-        dissipated += m.cellBlockSums[3 * b];
-        viscous += m.cellBlockSums[3 * b + 1];
+        const double* sums = m.cellBlockSums.data() + kCellSums * b;
+        dissipated += sums[0];
+        viscous += sums[1];
+        hourglass += sums[3];
+        ahead += sums[4];
     }
-    if (!std::isfinite(kinetic + dissipated + viscous + m.energy.externalWork)) reportNonFinite(m);
+    m.hourglassEnergy = hourglass;
+    m.aheadWork = ahead;
+    if (!std::isfinite(kinetic + dissipated + viscous + hourglass + ahead + m.energy.externalWork))
+        reportNonFinite(m);
     m.energy.plasticCrack += dissipated;
     m.energy.viscous += viscous;
+    m.energy.kinetic = kinetic + kineticFix;
 }
 
 void updateEnergy(RockModel& m) {
     const double volume = std::pow(m.dynamics.voxel, 3), nodeShare = m.cellMass / 8.0;
     const size_t nc = m.numCells, nn = m.numNodes;
     std::vector<double> cellSum(numBlocks(nc), 0.0), nodeSum(numBlocks(nn), 0.0);
-    const double invK = m.hourglassStiffness > 0 ? 1.0 / m.hourglassStiffness : 0.0;
 #pragma omp parallel for schedule(static)
     for (size_t b = 0; b < cellSum.size(); ++b) {
         double sum = 0;
         for (size_t e = b * kBlock; e < std::min(nc, (b + 1) * kBlock); ++e) {
             if (m.status[e] != static_cast<uint8_t>(CellStatus::Active)) continue;
             const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
-            double hg = 0;
-            for (int i = 0; i < 12; ++i) hg += double(m.hourglass[12 * e + i]) * m.hourglass[12 * e + i];
-            sum += elasticEnergyDensity(m.material, s) * volume + 0.5 * hg * invK;
+            sum += elasticEnergyDensity(m.material, s) * volume;
         }
         cellSum[b] = sum;
     }
@@ -475,10 +513,16 @@ void updateEnergy(RockModel& m) {
             sum += m.nodeCellCount[n] * (m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n]);
         nodeSum[b] = 0.5 * nodeShare * sum;
     }
-    m.energy.internal = 0;
+    // Stored energy at the whole step of the kinetic energy: elastic energy of the newest stresses
+    // less the half step of work the node forces have not yet done, plus the hourglass energy.
+    m.energy.internal = m.hourglassEnergy - m.aheadWork;
     for (double s : cellSum) m.energy.internal += s;
-    m.energy.kinetic = 0;
-    for (double s : nodeSum) m.energy.kinetic += s;
+    // After a step the kinetic energy is the whole-step value rockStep() left; before the first
+    // step there is only the initial half-step velocity.
+    if (m.step == 0) {
+        m.energy.kinetic = 0;
+        for (double s : nodeSum) m.energy.kinetic += s;
+    }
 }
 
 CellFields cellFields(const RockModel& m) {
@@ -493,7 +537,8 @@ CellFields cellFields(const RockModel& m) {
         const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
         const bool eroded = m.status[e] != static_cast<uint8_t>(CellStatus::Active);
         f.eroded[e] = eroded ? 1 : 0;
-        f.damage[e] = eroded ? 1.0f : static_cast<float>(damage(m.material, m.plasticStrain[e], m.crackStrain[e]));
+        f.damage[e] =
+            eroded ? 1.0f : static_cast<float>(damage(m.material, m.plasticStrain[e], m.crackStrain[e]));
         f.vonMises[e] = static_cast<float>(std::sqrt(3.0) * sqrtJ2(s));
         f.pressure[e] = static_cast<float>(-trace(s) / 3.0);
         f.plasticStrain[e] = static_cast<float>(m.plasticStrain[e]);

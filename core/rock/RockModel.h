@@ -32,20 +32,20 @@ namespace jetpick {
 
 /// Thrown when the state stops being finite; names where.
 class NumericalError : public std::runtime_error {
-public:
-    NumericalError(const std::string& what, size_t atStep, double atTime) :
-        std::runtime_error(what), step(atStep), time(atTime) {}
+  public:
+    NumericalError(const std::string& what, size_t atStep, double atTime)
+        : std::runtime_error(what), step(atStep), time(atTime) {}
     size_t step;
     double time;
 };
 
 /// Settings of the rock dynamics (beyond the material).
 struct RockDynamics {
-    double voxel = 0.5e-3;           ///< cell edge h, m
-    double massScaling = 1.0;        ///< density multiplier, -
+    double voxel = 0.5e-3;             ///< cell edge h, m
+    double massScaling = 1.0;          ///< density multiplier, -
     double hourglassCoefficient = 0.1; ///< c_hg, -
-    double bulkViscosity = 0.06;     ///< linear bulk viscosity C1, -
-    double timeStepSafety = 0.9;     ///< fraction of the critical step, -
+    double bulkViscosity = 0.06;       ///< linear bulk viscosity C1, -
+    double timeStepSafety = 0.9;       ///< fraction of the critical step, -
 };
 
 /// A set of nodes whose velocity component is prescribed: v = velocity * min(t / rampTime, 1).
@@ -67,13 +67,13 @@ struct Dashpot {
 /// Energy accounts, J. `internal` and `kinetic` are current values (see rockEnergy()); the others
 /// accumulate over the run.
 struct EnergyAccount {
-    double externalWork = 0;  ///< work of prescribed velocities (and, later, contact)
-    double internal = 0;      ///< elastic strain energy + hourglass energy, now
-    double kinetic = 0;       ///< now
-    double plasticCrack = 0;  ///< dissipated by plasticity and cracking
-    double viscous = 0;       ///< dissipated by bulk viscosity
-    double boundary = 0;      ///< absorbed by the dashpots
-    double eroded = 0;        ///< elastic + kinetic energy removed with eroded cells
+    double externalWork = 0; ///< work of prescribed velocities (and, later, contact)
+    double internal = 0;     ///< elastic strain energy + hourglass energy, now
+    double kinetic = 0;      ///< now
+    double plasticCrack = 0; ///< dissipated by plasticity and cracking
+    double viscous = 0;      ///< dissipated by bulk viscosity
+    double boundary = 0;     ///< absorbed by the dashpots
+    double eroded = 0;       ///< elastic + kinetic energy removed with eroded cells
     double dissipated() const { return plasticCrack + viscous + boundary; }
     /// |W_ext - (internal + kinetic + dissipated + eroded)| over the larger side.
     double balanceErrorRel() const;
@@ -84,30 +84,30 @@ enum class CellStatus : uint8_t { Active = 0, Eroded = 1 };
 struct RockModel {
     RockMaterial material;
     RockDynamics dynamics;
-    double dt = 0;            ///< time step, s
-    double criticalDt = 0;    ///< Irons bound without bulk viscosity, s
+    double dt = 0;                 ///< time step, s
+    double criticalDt = 0;         ///< Irons bound without bulk viscosity, s
     double hourglassStiffness = 0; ///< k of rock/Hex.h, N/m
-    double cellMass = 0;      ///< scaled mass of one cell, kg
-    double pWaveSpeed = 0;    ///< with the scaled density, m/s
+    double cellMass = 0;           ///< scaled mass of one cell, kg
+    double pWaveSpeed = 0;         ///< with the scaled density, m/s
 
     RockTopology topology;
     std::unique_ptr<VoxelIndex> index;
     size_t numCells = 0, numNodes = 0;
 
     // Node state (size numNodes).
-    PaddedArray<double> ux, uy, uz; ///< displacement at step n, m
-    PaddedArray<double> vx, vy, vz; ///< velocity at n - 1/2 (after a step: n + 1/2), m/s
+    PaddedArray<double> ux, uy, uz;     ///< displacement at step n, m
+    PaddedArray<double> vx, vy, vz;     ///< velocity at n - 1/2 (after a step: n + 1/2), m/s
     PaddedArray<uint8_t> nodeCellCount; ///< live cells around the node (0: removed)
     double invMassByCount[9] = {};      ///< 1 / nodal mass for a node with c live cells
 
     // Cell state (size numCells + 1: the last cell is a zero dummy for the gather).
     PaddedArray<double> sxx, syy, szz, sxy, syz, sxz; ///< Cauchy stress, Pa
-    PaddedArray<double> plasticStrain; ///< equivalent plastic strain, -
-    PaddedArray<double> crackStrain;   ///< Rankine crack strain, -
-    PaddedArray<float> hourglass;      ///< 12 per cell: k q_ik at [12 e + 4 i + k], N
-    PaddedArray<float> bulkStress;     ///< bulk viscous stress, Pa
-    PaddedArray<float> strength;       ///< strength factor of the cell, -
-    PaddedArray<uint8_t> status;       ///< CellStatus
+    PaddedArray<double> plasticStrain;                ///< equivalent plastic strain, -
+    PaddedArray<double> crackStrain;                  ///< Rankine crack strain, -
+    PaddedArray<float> hourglass;                     ///< 12 per cell: k q_ik at [12 e + 4 i + k], N
+    PaddedArray<float> bulkStress;                    ///< bulk viscous stress, Pa
+    PaddedArray<float> strength;                      ///< strength factor of the cell, -
+    PaddedArray<uint8_t> status;                      ///< CellStatus
 
     std::vector<VelocityBoundary> velocityBoundaries;
     std::vector<Dashpot> dashpots;
@@ -117,6 +117,9 @@ struct RockModel {
     size_t step = 0;
     size_t erodedCells = 0;
     size_t removedNodes = 0;
+
+    double hourglassEnergy = 0; ///< at the last whole step, J
+    double aheadWork = 0;       ///< stress work of the last half step not yet seen by the nodes, J
 
     // Fixed-block partial sums (thread-count independent reductions).
     std::vector<double> cellBlockSums, nodeBlockSums;
@@ -138,7 +141,8 @@ std::vector<double> cellStiffnessMatrix(const RockMaterial& material, const Rock
 /// Advances the rock by one step of model.dt. Throws NumericalError when the state is not finite.
 void rockStep(RockModel& model);
 
-/// Updates model.energy.internal and .kinetic (a pass over the state).
+/// Updates model.energy.internal (a pass over the state); .kinetic is kept by rockStep() (before the
+/// first step it is set from the initial velocities).
 void updateEnergy(RockModel& model);
 
 /// Position of node n (undeformed), m.

@@ -3,7 +3,6 @@
 #include "rock/Hex.h"
 
 #include <openvdb/openvdb.h>
-
 #include <stdexcept>
 
 namespace jetpick {
@@ -14,7 +13,9 @@ struct VoxelIndex::Impl {
 };
 
 namespace {
-openvdb::Coord toCoord(const Ijk& c) { return openvdb::Coord(c.i, c.j, c.k); }
+openvdb::Coord toCoord(const Ijk& c) {
+    return openvdb::Coord(c.i, c.j, c.k);
+}
 } // namespace
 
 VoxelIndex::VoxelIndex(const std::vector<Ijk>& cells, RockTopology& topo) : mImpl(std::make_unique<Impl>()) {
@@ -27,12 +28,14 @@ VoxelIndex::VoxelIndex(const std::vector<Ijk>& cells, RockTopology& topo) : mImp
         for (const Ijk& c : cells) {
             cellAcc.setValueOn(toCoord(c), 0);
             for (int a = 0; a < hex::kNodes; ++a)
-                nodeAcc.setValueOn(openvdb::Coord(c.i + hex::offX(a), c.j + hex::offY(a), c.k + hex::offZ(a)), 0);
+                nodeAcc.setValueOn(openvdb::Coord(c.i + hex::offX(a), c.j + hex::offY(a), c.k + hex::offZ(a)),
+                                   0);
         }
     }
     const auto numCells = mImpl->cells->activeVoxelCount();
     const auto numNodes = mImpl->nodes->activeVoxelCount();
-    if (numCells >= static_cast<openvdb::Index64>(kNoIndex) || numNodes >= static_cast<openvdb::Index64>(kNoIndex))
+    if (numCells >= static_cast<openvdb::Index64>(kNoIndex) ||
+        numNodes >= static_cast<openvdb::Index64>(kNoIndex))
         throw std::length_error("rock: too many cells for 32-bit indices");
 
     // Number cells and nodes in the grids' own (leaf-by-leaf) order: neighbours in space are

@@ -33,7 +33,7 @@ struct RockTopology {
 };
 
 class VoxelIndex {
-public:
+  public:
     /// Builds the cell and node grids from `cells` (duplicates allowed) and fills `topology`.
     VoxelIndex(const std::vector<Ijk>& cells, RockTopology& topology);
     ~VoxelIndex();
@@ -47,7 +47,7 @@ public:
     /// Bytes held by the OpenVDB grids.
     size_t memoryBytes() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> mImpl;
 };

@@ -4,10 +4,9 @@
 #include "sim/SceneDesc.h"
 #include "sim/Specimen.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <chrono>
+#include <omp.h>
 #include <random>
 
 namespace jetpick {

@@ -89,11 +89,13 @@ std::vector<ParamSpec> buildTable() {
         real("rock.block_length_mm", "mm", mm, 1.0, 1.0e4, incl, M(rock.blockLength),
              "rock block along the cut (x)"),
         real("rock.block_width_mm", "mm", mm, 1.0, 1.0e4, incl, M(rock.blockWidth), "rock block across (y)"),
-        real("rock.block_height_mm", "mm", mm, 1.0, 1.0e4, incl, M(rock.blockHeight), "rock block height (z)"),
+        real("rock.block_height_mm", "mm", mm, 1.0, 1.0e4, incl, M(rock.blockHeight),
+             "rock block height (z)"),
         real("rock.band_depths", "-", 1.0, 1.0, 20.0, incl, M(rock.bandDepths),
              "half-width and depth of the active band around the cut, in cutting depths"),
 
-        real("pick.density", "kg/m^3", 1.0, 100.0, 30000.0, incl, M(pick.density), "cemented carbide density"),
+        real("pick.density", "kg/m^3", 1.0, 100.0, 30000.0, incl, M(pick.density),
+             "cemented carbide density"),
         real("pick.youngs_modulus_GPa", "GPa", GPa, 1.0, 2000.0, incl, M(pick.youngsModulus),
              "carbide Young's modulus (the pick is rigid; used for the contact stiffness bound)"),
         real("pick.poisson_ratio", "-", 1.0, 0.0, 0.45, incl, M(pick.poissonRatio), "carbide Poisson ratio"),
@@ -139,7 +141,7 @@ std::vector<ParamSpec> buildTable() {
              "jet-to-tip distance l (JFP: ahead, JSP: beside)"),
         real("jet.standoff_mm", "mm", mm, 0.0, 200.0, incl, M(jet.standoff),
              "rock surface to nozzle exit, along the jet"),
-        real("jet.radius_mm", "mm", mm, 0.0, 20.0, excl, M(jet.radius), "jet radius"),
+        real("jet.radius_mm", "mm", mm, 0.0, 20.0, excl, M(jet.radius), "radius of the jet at the nozzle"),
         real("jet.velocity_coefficient", "m/s", 1.0, 0.0, 100.0, excl, M(jet.velocityCoefficient),
              "jet speed v = coefficient * sqrt(p / 1 MPa) (Bernoulli, discharge 0.999)"),
         real("jet.inclination_deg", "deg", 1.0, -1.0, 90.0, incl, M(jet.inclination),
@@ -147,7 +149,8 @@ std::vector<ParamSpec> buildTable() {
 
         choice("specimen.test", {"compression", "tension"}, M(specimen.test),
                "uniaxial test, displacement-controlled along x, frictionless platens"),
-        real("specimen.length_mm", "mm", mm, 0.0, 1000.0, excl, M(specimen.length), "specimen length along x"),
+        real("specimen.length_mm", "mm", mm, 0.0, 1000.0, excl, M(specimen.length),
+             "specimen length along x"),
         real("specimen.width_mm", "mm", mm, 0.0, 1000.0, excl, M(specimen.width),
              "edge of the square cross-section"),
         real("specimen.strain_rate_per_s", "1/s", 1.0, 0.0, 1.0e4, excl, M(specimen.strainRate),
@@ -160,8 +163,7 @@ std::vector<ParamSpec> buildTable() {
         integer("output.vtk_snapshots", 0, 100000, M(output.vtkSnapshots),
                 "VTK snapshots of the rock over the run (0: none)"),
         boolean("output.vdb", M(output.vdb), "write rock.vdb with damage and erosion grids"),
-        integer("output.history_points", 2, 1000000, M(output.historyPoints),
-                "rows of the load history CSV"),
+        integer("output.history_points", 2, 1000000, M(output.historyPoints), "rows of the load history CSV"),
     };
 }
 
@@ -193,10 +195,14 @@ const ParamSpec* findParam(const std::string& key) {
 std::string ParamSpec::valueText(const SceneDesc& scene) const {
     SceneDesc& s = const_cast<SceneDesc&>(scene); // accessors are shared by read and write paths
     switch (kind) {
-    case ParamKind::Real: return formatReal(*real(s) / toSI);
-    case ParamKind::Integer: return std::to_string(*integer(s));
-    case ParamKind::Boolean: return *boolean(s) ? "true" : "false";
-    case ParamKind::Choice: return "\"" + *choice(s) + "\"";
+    case ParamKind::Real:
+        return formatReal(*real(s) / toSI);
+    case ParamKind::Integer:
+        return std::to_string(*integer(s));
+    case ParamKind::Boolean:
+        return *boolean(s) ? "true" : "false";
+    case ParamKind::Choice:
+        return "\"" + *choice(s) + "\"";
     }
     return {};
 }
@@ -209,7 +215,8 @@ std::string ParamSpec::rangeText() const {
         os << (minExclusive ? "(" : "[") << min << ", " << max << "]";
         return os.str();
     }
-    case ParamKind::Boolean: return "true or false";
+    case ParamKind::Boolean:
+        return "true or false";
     case ParamKind::Choice: {
         std::string s;
         for (const auto& c : choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");

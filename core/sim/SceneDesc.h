@@ -60,26 +60,26 @@ struct PickDesc {
 
 /// Water and its equation of state (LS-DYNA Grueneisen constants of the study).
 struct WaterDesc {
-    double density = 1000.0;      ///< rho0, kg/m^3
-    double viscosity = 0.001;     ///< dynamic viscosity, Pa s
-    std::string eos = "gruneisen"; ///< "gruneisen" or "tait"
-    double soundSpeed = 1647.0;   ///< Grueneisen C, m/s
-    double s1 = 1.921;            ///< Grueneisen S1, -
-    double s2 = -0.096;           ///< Grueneisen S2, -
-    double s3 = 0.0;              ///< Grueneisen S3, -
-    double gamma0 = 0.35;         ///< Grueneisen gamma0, -
-    double a = 0.0;               ///< Grueneisen volume correction a, -
-    double taitExponent = 7.0;    ///< Tait gamma, -
+    double density = 1000.0;            ///< rho0, kg/m^3
+    double viscosity = 0.001;           ///< dynamic viscosity, Pa s
+    std::string eos = "gruneisen";      ///< "gruneisen" or "tait"
+    double soundSpeed = 1647.0;         ///< Grueneisen C, m/s
+    double s1 = 1.921;                  ///< Grueneisen S1, -
+    double s2 = -0.096;                 ///< Grueneisen S2, -
+    double s3 = 0.0;                    ///< Grueneisen S3, -
+    double gamma0 = 0.35;               ///< Grueneisen gamma0, -
+    double a = 0.0;                     ///< Grueneisen volume correction a, -
+    double taitExponent = 7.0;          ///< Tait gamma, -
     double cavitationPressure = -0.1e6; ///< pressure floor, Pa
 };
 
 /// Water jet and its placement (DESIGN §1 table of modes).
 struct JetDesc {
-    std::string mode = "none";         ///< "none", "JCP", "JFP", "JRP", "JSP"
-    double pressure = 40.0e6;          ///< pump pressure, Pa
-    double distance = 5.0e-3;          ///< jet-to-tip distance l, m
-    double standoff = 5.0e-3;          ///< rock surface to nozzle exit along the jet, m
-    double radius = 1.0e-3;            ///< m
+    std::string mode = "none";          ///< "none", "JCP", "JFP", "JRP", "JSP"
+    double pressure = 40.0e6;           ///< pump pressure, Pa
+    double distance = 5.0e-3;           ///< jet-to-tip distance l, m
+    double standoff = 5.0e-3;           ///< rock surface to nozzle exit along the jet, m
+    double radius = 1.0e-3;             ///< m
     double velocityCoefficient = 44.67; ///< v = coeff * sqrt(p / MPa), m/s
     /// Jet axis inclination from the vertical, degrees; negative means "use the mode preset".
     double inclination = -1.0;
@@ -99,8 +99,8 @@ struct SpecimenDesc {
 
 /// Outputs a run writes besides the always-written summary and manifest.
 struct OutputDesc {
-    int vtkSnapshots = 5;  ///< number of VTK snapshots over the run (0: none)
-    bool vdb = true;       ///< write rock.vdb
+    int vtkSnapshots = 5;    ///< number of VTK snapshots over the run (0: none)
+    bool vdb = true;         ///< write rock.vdb
     int historyPoints = 400; ///< samples of the load history written to CSV
 };
 

@@ -7,9 +7,9 @@
 namespace jetpick {
 
 RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel) {
-    return makeRockMaterial(r.density, r.youngsModulus, r.poissonRatio, r.ucs, r.tensileStrength, r.fractureEnergy,
-                            r.frictionAngle, r.dilationAngle, r.residualCohesion, r.softeningPlasticStrain,
-                            r.erosionDamage, r.erosionPlasticStrain, voxel);
+    return makeRockMaterial(r.density, r.youngsModulus, r.poissonRatio, r.ucs, r.tensileStrength,
+                            r.fractureEnergy, r.frictionAngle, r.dilationAngle, r.residualCohesion,
+                            r.softeningPlasticStrain, r.erosionDamage, r.erosionPlasticStrain, voxel);
 }
 
 RockDynamics rockDynamicsFromScene(const RockDesc& r) {
@@ -74,7 +74,9 @@ double SpecimenTest::strain() const {
     return sum / double(mPlatenNodes.size()) / mLength;
 }
 
-double SpecimenTest::stress() const { return mRock->velocityBoundaries[1].reaction / mArea; }
+double SpecimenTest::stress() const {
+    return mRock->velocityBoundaries[1].reaction / mArea;
+}
 
 void SpecimenTest::step() {
     rockStep(*mRock);
@@ -94,7 +96,8 @@ bool SpecimenTest::done() const {
 }
 
 double SpecimenTest::progress() const {
-    return std::min(1.0, std::max(std::abs(strain()) / mFinalStrain, double(mRock->step) / double(4 * mPlannedSteps)));
+    return std::min(
+        1.0, std::max(std::abs(strain()) / mFinalStrain, double(mRock->step) / double(4 * mPlannedSteps)));
 }
 
 } // namespace jetpick

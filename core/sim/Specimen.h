@@ -31,7 +31,7 @@ struct SpecimenSample {
 };
 
 class SpecimenTest {
-public:
+  public:
     SpecimenTest(const SpecimenDesc& specimen, const RockDesc& rock);
 
     void step();
@@ -43,10 +43,10 @@ public:
     RockModel& rock() { return *mRock; }
     bool tension() const { return mTension; }
 
-    double strain() const;   ///< current nominal axial strain, tension positive
-    double stress() const;   ///< current platen stress, tension positive, Pa
+    double strain() const;                        ///< current nominal axial strain, tension positive
+    double stress() const;                        ///< current platen stress, tension positive, Pa
     double crossSection() const { return mArea; } ///< m^2
-    double length() const { return mLength; }      ///< m
+    double length() const { return mLength; }     ///< m
     /// Largest |stress| seen, Pa, and the strain it was seen at.
     double peakStress() const { return mPeak; }
     double strainAtPeak() const { return mStrainAtPeak; }
@@ -55,7 +55,7 @@ public:
     /// Number of steps the test is planned to take.
     size_t plannedSteps() const { return mPlannedSteps; }
 
-private:
+  private:
     std::unique_ptr<RockModel> mRock;
     bool mTension = false;
     double mLength = 0, mArea = 0, mFinalStrain = 0;

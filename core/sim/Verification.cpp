@@ -51,6 +51,10 @@ std::vector<CheckResult> verifyTension(const SceneDesc& scene) {
         SpecimenDesc spec = scene.specimen;
         spec.test = "tension";
         spec.finalStrain = 0.02;
+        // Tension is loaded slower than compression: the peak strain is 12 times smaller, and at
+        // 5 /s the platen stress runs 2 % ahead of the crack layer's (a P-wave transit adds
+        // E eps_rate L / c = 0.4 MPa). At 0.5 /s the dynamic overshoot is 0.6 %.
+        spec.strainRate = std::min(spec.strainRate, 0.5);
         RockDesc rock = scene.rock;
         rock.voxelSize = voxels[v];
         SpecimenTest test(spec, rock);
@@ -198,30 +202,38 @@ std::vector<CheckResult> verifyPatch(const SceneDesc& scene) {
         for (int j = 0; j < 3; ++j)
             virialErr = std::max(virialErr, std::abs(virial[i][j] + sig[i][j] * volume) / (sigNorm * volume));
     }
-    const std::string where = std::to_string(m->numCells) + " cells, " + std::to_string(interior) + " interior nodes";
+    const std::string where =
+        std::to_string(m->numCells) + " cells, " + std::to_string(interior) + " interior nodes";
     return {check("patch.stress", stressErr, 0.0, 1e-9, "-", "max relative stress error, " + where),
             check("patch.interior_force", interiorErr, 0.0, 1e-9, "-",
                   "max interior nodal force over sigma h^2, " + where),
-            check("patch.virial", virialErr, 0.0, 1e-9, "-", "boundary forces: sum f = 0 and sum x f = -sigma V")};
+            check("patch.virial", virialErr, 0.0, 1e-9, "-",
+                  "boundary forces: sum f = 0 and sum x f = -sigma V")};
 }
 
 } // namespace
 
 std::vector<VerificationCase> verificationCases() {
-    return {{"ucs", "uniaxial compression of a voxel prism: peak = UCS +- 3 %"},
-            {"tension", "uniaxial tension: peak = sigma_t +- 3 %, crack energy = G_f +- 10 % at 0.5 and 1 mm"},
-            {"wave", "P-wave arrival along a laterally constrained bar: 3838 m/s +- 2 %"},
-            {"patch", "uniform strain on an irregular active set is reproduced to round-off"}};
+    return {
+        {"ucs", "uniaxial compression of a voxel prism: peak = UCS +- 3 %"},
+        {"tension", "uniaxial tension: peak = sigma_t +- 3 %, crack energy = G_f +- 10 % at 0.5 and 1 mm"},
+        {"wave", "P-wave arrival along a laterally constrained bar: 3838 m/s +- 2 %"},
+        {"patch", "uniform strain on an irregular active set is reproduced to round-off"}};
 }
 
 std::vector<CheckResult> runVerification(const std::string& name, const SceneDesc& scene) {
     const auto start = Clock::now();
     std::vector<CheckResult> out;
-    if (name == "ucs") out = verifyUcs(scene);
-    else if (name == "tension") out = verifyTension(scene);
-    else if (name == "wave") out = verifyWave(scene);
-    else if (name == "patch") out = verifyPatch(scene);
-    else throw std::invalid_argument("unknown verification case '" + name + "'");
+    if (name == "ucs")
+        out = verifyUcs(scene);
+    else if (name == "tension")
+        out = verifyTension(scene);
+    else if (name == "wave")
+        out = verifyWave(scene);
+    else if (name == "patch")
+        out = verifyPatch(scene);
+    else
+        throw std::invalid_argument("unknown verification case '" + name + "'");
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     for (auto& r : out) r.wallSeconds = wall / double(out.size());
     return out;

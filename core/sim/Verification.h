@@ -10,7 +10,7 @@
 namespace jetpick {
 
 struct CheckResult {
-    std::string name;   ///< "case" or "case.quantity"
+    std::string name; ///< "case" or "case.quantity"
     double measured = 0;
     double expected = 0;
     double tolerance = 0; ///< absolute, in `unit`

@@ -1,0 +1,141 @@
+// Writers: VTK read back with an independent reader (meshio), rock.vdb round trip, run folder.
+#include "Output.h"
+#include "sim/Specimen.h"
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+using namespace jetpick;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tempDir(const std::string& name) {
+    fs::path p = fs::temp_directory_path() / ("jetpick_test_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+int shell(const std::string& cmd) {
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// An irregular rock with a known displacement field u = A x and damage rising along x.
+std::unique_ptr<RockModel> patterned(const double A[3][3]) {
+    std::vector<Ijk> cells;
+    for (int i = 0; i < 30; ++i)
+        for (int j = 0; j < 6; ++j)
+            for (int k = 0; k < 4; ++k)
+                if ((i + 2 * j + 3 * k) % 7 != 0) cells.push_back({i, j - 3, -k});
+    RockDesc rock;
+    auto m = buildRockModel(cells, rockMaterialFromScene(rock, rock.voxelSize), rockDynamicsFromScene(rock));
+    const double h = rock.voxelSize;
+    for (size_t n = 0; n < m->numNodes; ++n) {
+        double x[3];
+        nodePosition(*m, n, x);
+        m->ux[n] = A[0][0] * x[0] + A[0][1] * x[1] + A[0][2] * x[2];
+        m->uy[n] = A[1][0] * x[0] + A[1][1] * x[1] + A[1][2] * x[2];
+        m->uz[n] = A[2][0] * x[0] + A[2][1] * x[1] + A[2][2] * x[2];
+    }
+    for (size_t e = 0; e < m->numCells; ++e) {
+        const double xc = (m->topology.cellIjk[e].i + 0.5) * h;
+        m->crackStrain[e] = m->material.crackStrainFull * std::min(1.0, xc / (20 * h));
+        if (m->topology.cellIjk[e].i == 29) m->status[e] = uint8_t(CellStatus::Eroded);
+    }
+    return m;
+}
+
+} // namespace
+
+TEST_CASE("VTK unstructured grid reads back in meshio", "[io][vtk]") {
+    const double A[3][3] = {{1e-3, 2e-4, -3e-4}, {0.5e-3, -1e-3, 0.0}, {0.0, 1e-4, 2e-3}};
+    auto m = patterned(A);
+    size_t live = 0;
+    for (size_t e = 0; e < m->numCells; ++e) live += m->status[e] == uint8_t(CellStatus::Active) ? 1 : 0;
+    const fs::path dir = tempDir("vtk");
+    const std::string file = (dir / "rock.vtu").string();
+    writeRockVtu(file, *m);
+    writePvd((dir / "rock.pvd").string(), {{0.0, "rock.vtu"}, {1e-3, "rock.vtu"}});
+    std::ostringstream cmd;
+    cmd.precision(17);
+    cmd << "/usr/bin/python3 " << JETPICK_SOURCE_DIR << "/tests/check_vtu.py " << file << " " << live;
+    for (auto& row : A)
+        for (double v : row) cmd << " " << v;
+    cmd << " " << m->dynamics.voxel << " " << m->material.crackStrainFull;
+    CHECK(shell(cmd.str()) == 0);
+    // The .pvd collection lists both time steps.
+    std::ifstream pvd(dir / "rock.pvd");
+    std::stringstream text;
+    text << pvd.rdbuf();
+    CHECK(text.str().find("timestep=\"0.001\"") != std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("rock.vdb round trip", "[io][vdb]") {
+    const double A[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    auto m = patterned(A);
+    const fs::path dir = tempDir("vdb");
+    const std::string file = (dir / "rock.vdb").string();
+    writeRockVdb(file, *m);
+    double voxel = 0;
+    const auto damage = readVdbFloatGrid(file, "damage", voxel);
+    CHECK(voxel == Approx(m->dynamics.voxel));
+    REQUIRE(damage.size() == m->numCells);
+    const CellFields f = cellFields(*m);
+    size_t eroded = 0;
+    for (const VdbVoxel& v : damage) {
+        const uint32_t e = m->index->cellIndex({v.i, v.j, v.k});
+        REQUIRE(e != kNoIndex);
+        CHECK(v.value == f.damage[e]);
+        eroded += f.eroded[e];
+    }
+    CHECK(readVdbActiveCount(file, "eroded") == eroded);
+    CHECK(eroded > 0);
+    CHECK_THROWS_AS(readVdbFloatGrid(file, "no_such_grid", voxel), IoError);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("a run folder holds every promised file and a completed summary", "[io][run]") {
+    const fs::path dir = tempDir("run");
+    const fs::path out = dir / "out";
+    const std::string cmd = std::string(JETPICK_BINARY) +
+                            " run --quiet --set rock.voxel_mm=1 --set output.vtk_snapshots=2" + " --out " +
+                            out.string();
+    REQUIRE(shell(cmd) == 0);
+    for (const char* f :
+         {"summary.json", "manifest.json", "scene.resolved.toml", "rock.vdb", "rock.pvd", "specimen.csv"})
+        CHECK(fs::exists(out / f));
+    std::ifstream in(out / "summary.json");
+    const auto summary = nlohmann::json::parse(in);
+    CHECK(summary["status"] == "completed");
+    CHECK(summary["modules"]["rock"] == true);
+    CHECK(summary["modules"]["jet"] == false);
+    CHECK(summary["energy"]["balance_error_rel"].get<double>() < 1e-3);
+    CHECK(summary["specimen"]["peak_stress_MPa"].get<double>() == Approx(37.48).epsilon(0.03));
+    std::ifstream man(out / "manifest.json");
+    const auto manifest = nlohmann::json::parse(man);
+    CHECK(manifest.contains("start_time"));
+    CHECK(manifest.contains("end_time"));
+    CHECK(manifest["libraries"].contains("openvdb"));
+    // The resolved scene is a valid scene that reproduces the override.
+    CHECK(shell(std::string(JETPICK_BINARY) + " scene --check " + (out / "scene.resolved.toml").string() +
+                " | grep -q 'voxel_mm = 1.0'") == 0);
+    // Every snapshot in the series is a readable VTK file.
+    int snapshots = 0;
+    for (const auto& entry : fs::directory_iterator(out / "vtk")) {
+        ++snapshots;
+        CHECK(shell("/usr/bin/python3 -c \"import meshio,sys; m=meshio.read(sys.argv[1]); assert "
+                    "len(m.cells[0].data)>0\" " +
+                    entry.path().string()) == 0);
+    }
+    CHECK(snapshots >= 2);
+    fs::remove_all(dir);
+}

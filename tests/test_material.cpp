@@ -1,0 +1,186 @@
+// Rock constitutive model: return mapping, apex, tension cutoff, softening law, crack band energy.
+#include "rock/Material.h"
+
+#include <catch2/catch.hpp>
+#include <random>
+
+using namespace jetpick;
+
+namespace {
+
+RockMaterial studyRock(double voxel = 0.5e-3) {
+    // The study's sandstone with the DESIGN defaults (phi 35, psi 5, sigma_t 3 MPa, G_f 20 J/m^2).
+    return makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20.0, 35.0, 5.0, 0.2, 0.01, 0.99, 0.2,
+                            voxel);
+}
+
+double yieldFunction(const RockMaterial& m, const Sym6& s, double epsP) {
+    return m.beta * trace(s) + sqrtJ2(s) - dpKappa(m, epsP, 1.0);
+}
+
+Sym6 randomStress(std::mt19937& rng, double scale) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    return {scale * u(rng),       scale * u(rng),       scale * u(rng),
+            0.5 * scale * u(rng), 0.5 * scale * u(rng), 0.5 * scale * u(rng)};
+}
+
+} // namespace
+
+TEST_CASE("Drucker-Prager constants match DESIGN section 1", "[material]") {
+    const RockMaterial m = studyRock();
+    CHECK(m.beta == Approx(0.1815).epsilon(1e-3));
+    CHECK(m.kappa0 == Approx(14.84e6).epsilon(1e-3));
+    // Uniaxial compression -UCS lies exactly on the initial yield surface.
+    const Sym6 ucs{-37.48e6, 0, 0, 0, 0, 0};
+    CHECK(std::abs(yieldFunction(m, ucs, 0.0)) < 1e-6 * m.kappa0);
+    // Crack band strain of REFERENCE.md table C.
+    CHECK(m.crackStrainFull == Approx(0.0267).epsilon(0.01));
+    CHECK(studyRock(1e-3).crackStrainFull == Approx(0.0133).epsilon(0.01));
+}
+
+TEST_CASE("Drucker-Prager return lands on the yield surface with the non-associated direction",
+          "[material]") {
+    const RockMaterial m = studyRock();
+    std::mt19937 rng(42);
+    int returned = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        Sym6 s = randomStress(rng, 60e6);
+        // Keep to the cone part: mostly compressive mean stress.
+        s.xx -= 40e6;
+        s.yy -= 40e6;
+        s.zz -= 40e6;
+        const Sym6 before = s;
+        const double epsBefore = 0.002;
+        double epsP = epsBefore;
+        if (!returnDruckerPrager(m, 1.0, s, epsP)) {
+            CHECK(yieldFunction(m, before, epsBefore) <= 1e-6 * m.kappa0);
+            continue;
+        }
+        ++returned;
+        CHECK(std::abs(yieldFunction(m, s, epsP)) < 1e-6 * m.kappa0);
+        CHECK(epsP > epsBefore);
+        // Flow direction: dI1 / dsqrt(J2) = 9 K betaPsi / G (closed form of the plastic potential).
+        const double dI1 = trace(before) - trace(s), dq = sqrtJ2(before) - sqrtJ2(s);
+        CHECK(dI1 == Approx(9.0 * m.bulk * m.betaPsi / m.shear * dq).epsilon(1e-6));
+        // The deviator keeps its direction.
+        const double p0 = trace(before) / 3, p1 = trace(s) / 3;
+        const double ratio = (s.xx - p1) / (before.xx - p0);
+        CHECK((s.yy - p1) == Approx(ratio * (before.yy - p0)).margin(1e-3));
+        CHECK(s.xy == Approx(ratio * before.xy).margin(1e-3));
+    }
+    CHECK(returned > 500);
+}
+
+TEST_CASE("Drucker-Prager apex return for hydrostatic tension", "[material]") {
+    const RockMaterial m = studyRock();
+    Sym6 s{150e6, 150e6, 150e6, 1e6, 0, 0};
+    double epsP = 0;
+    REQUIRE(returnDruckerPrager(m, 1.0, s, epsP));
+    CHECK(sqrtJ2(s) == Approx(0.0).margin(1e-6));
+    CHECK(trace(s) == Approx(dpKappa(m, epsP, 1.0) / m.beta).epsilon(1e-12));
+    CHECK(std::abs(yieldFunction(m, s, epsP)) < 1e-6 * m.kappa0);
+}
+
+TEST_CASE("von Mises limit (phi = 0) never returns to an apex", "[material]") {
+    const RockMaterial m =
+        makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20, 0.0, 0.0, 1.0, 0.01, 0.99, 0.2, 0.5e-3);
+    Sym6 s{200e6, 200e6, 200e6, 30e6, 0, 0};
+    double epsP = 0;
+    REQUIRE(returnDruckerPrager(m, 1.0, s, epsP));
+    CHECK(sqrtJ2(s) == Approx(m.kappa0).epsilon(1e-9));
+    CHECK(trace(s) == Approx(600e6).epsilon(1e-12));
+}
+
+TEST_CASE("principalsAtMost agrees with an eigen-decomposition", "[material]") {
+    std::mt19937 rng(7);
+    int above = 0, below = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const Sym6 s = randomStress(rng, 10e6);
+        const double t = std::uniform_real_distribution<double>(-10e6, 15e6)(rng);
+        Eigen::Vector3d v;
+        Eigen::Matrix3d vec;
+        principal(s, v, vec);
+        if (std::abs(v(2) - t) < 1e-3) continue; // too close to call in floating point
+        const bool expect = v(2) <= t;
+        CHECK(principalsAtMost(s, t) == expect);
+        (expect ? below : above)++;
+    }
+    CHECK(above > 1000);
+    CHECK(below > 1000);
+}
+
+TEST_CASE("Rankine cutoff: single plane closed form and multi-plane corner", "[material]") {
+    const RockMaterial m = studyRock();
+    SECTION("uniaxial trial") {
+        Sym6 s{5e6, 0, 0, 0, 0, 0};
+        double crack = 0;
+        REQUIRE(returnRankine(m, 1.0, s, crack));
+        const double h = -m.tensileStrength / m.crackStrainFull;
+        const double expected = (5e6 - m.tensileStrength) / (m.pWaveModulus + h);
+        CHECK(crack == Approx(expected).epsilon(1e-10));
+        CHECK(s.xx == Approx(tensileLimit(m, crack, 1.0)).epsilon(1e-10));
+        CHECK(s.yy == Approx(-m.lambda * crack).epsilon(1e-10));
+    }
+    SECTION("equibiaxial trial returns both planes") {
+        Sym6 s{6e6, 6e6, -10e6, 0, 0, 0};
+        double crack = 0;
+        REQUIRE(returnRankine(m, 1.0, s, crack));
+        const double limit = tensileLimit(m, crack, 1.0);
+        CHECK(s.xx == Approx(limit).epsilon(1e-9));
+        CHECK(s.yy == Approx(limit).epsilon(1e-9));
+        CHECK(s.zz < -10e6);
+    }
+    SECTION("rotated state: the returned principal stress is the limit") {
+        Sym6 s{2e6, 1e6, -5e6, 3e6, 0.5e6, -1e6};
+        double crack = 0;
+        REQUIRE(returnRankine(m, 1.0, s, crack));
+        Eigen::Vector3d v;
+        Eigen::Matrix3d vec;
+        principal(s, v, vec);
+        CHECK(v(2) == Approx(tensileLimit(m, crack, 1.0)).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("uniaxial strain softening: peak sigma_t, linear softening, energy G_f / h", "[material]") {
+    // Material point driven in uniaxial strain along x. Closed form: elastic to sigma_t, then the
+    // stress falls linearly with the crack strain to zero at eps_f; dissipated work per volume is
+    // 1/2 sigma_t eps_f = G_f / h.
+    for (double h : {0.5e-3, 1.0e-3}) {
+        const RockMaterial m = studyRock(h);
+        Sym6 s;
+        double epsP = 0, crack = 0, peak = 0, work = 0;
+        const double de = 2e-6;
+        for (int i = 0; i < 40000 && crack < m.crackStrainFull; ++i) {
+            const double before = s.xx;
+            Sym6 inc{de, 0, 0, 0, 0, 0};
+            updateStress(m, 1.0, inc, s, epsP, crack);
+            work += 0.5 * (before + s.xx) * de;
+            peak = std::max(peak, s.xx);
+            if (crack > 0) CHECK(s.xx == Approx(tensileLimit(m, crack, 1.0)).margin(1.0));
+        }
+        CHECK(peak == Approx(m.tensileStrength).epsilon(1e-3));
+        CHECK(crack >= m.crackStrainFull);
+        CHECK(epsP == 0.0);
+        CHECK(s.xx == Approx(0.0).margin(1.0));
+        // The remaining elastic energy is ~0 (stress 0): all work was dissipated.
+        CHECK(work == Approx(m.fractureEnergy / h).epsilon(0.01));
+    }
+}
+
+TEST_CASE("cohesion softens with plastic strain down to the residual", "[material]") {
+    const RockMaterial m = studyRock();
+    CHECK(dpKappa(m, 0.0, 1.0) == Approx(m.kappa0));
+    CHECK(dpKappa(m, 0.5 * m.softeningStrain, 1.0) == Approx(0.5 * (m.kappa0 + m.kappaResidual)));
+    CHECK(dpKappa(m, 10 * m.softeningStrain, 1.0) == Approx(m.kappaResidual));
+    // Confined compression: repeated strain increments drive epsP through the softening branch and
+    // the stress always ends on the current surface.
+    Sym6 s{-20e6, -20e6, -20e6, 0, 0, 0};
+    double epsP = 0, crack = 0;
+    for (int i = 0; i < 400; ++i) {
+        Sym6 inc{-1e-4, 0.3e-4, 0.3e-4, 0, 0, 0};
+        if (updateStress(m, 1.0, inc, s, epsP, crack) && epsP > 0)
+            CHECK(std::abs(yieldFunction(m, s, epsP)) < 1e-6 * m.kappa0);
+    }
+    CHECK(epsP > m.softeningStrain);
+    CHECK(damage(m, epsP, crack) == Approx(1.0 - m.kappaResidual / m.kappa0));
+}

@@ -1,0 +1,204 @@
+// Scene files and overrides: every error path names file, line and key; round trips; the CLI's
+// exit codes and its promise to write nothing for bad input.
+#include "SceneFile.h"
+#include "sim/ParamTable.h"
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+using namespace jetpick;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Runs parseSceneText and returns the InputError it throws.
+InputError parseError(const std::string& text) {
+    try {
+        parseSceneText(text, "s.toml");
+    } catch (const InputError& e) {
+        return e;
+    }
+    FAIL("expected an InputError for: " << text);
+    return InputError("", 0, "", "");
+}
+
+InputError overrideError(const std::string& assignment) {
+    SceneDesc s;
+    try {
+        applyOverride(s, assignment, 3);
+    } catch (const InputError& e) {
+        return e;
+    }
+    FAIL("expected an InputError for --set " << assignment);
+    return InputError("", 0, "", "");
+}
+
+fs::path tempDir(const std::string& name) {
+    fs::path p = fs::temp_directory_path() / ("jetpick_test_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+int runJetpick(const std::string& args) {
+    const std::string cmd = std::string(JETPICK_BINARY) + " " + args + " >/dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+} // namespace
+
+TEST_CASE("a scene file sets values in file units and converts to SI", "[scene]") {
+    const SceneDesc s = parseSceneText("[rock]\nucs_MPa = 50\nvoxel_mm = 1.0\n[jet]\nmode = \"JCP\"\n"
+                                       "[output]\nvtk_snapshots = 3\nvdb = false\n",
+                                       "s.toml");
+    CHECK(s.rock.ucs == Approx(50e6));
+    CHECK(s.rock.voxelSize == Approx(1e-3));
+    CHECK(s.jet.mode == "JCP");
+    CHECK(s.output.vtkSnapshots == 3);
+    CHECK_FALSE(s.output.vdb);
+    CHECK(s.rock.density == SceneDesc{}.rock.density); // untouched keys keep their defaults
+}
+
+TEST_CASE("scene errors name file, line and key", "[scene][errors]") {
+    SECTION("unknown key") {
+        const auto e = parseError("[rock]\nucs_MPa = 40\nucs = 40\n");
+        CHECK(e.file == "s.toml");
+        CHECK(e.line == 3);
+        CHECK(e.key == "rock.ucs");
+        CHECK(std::string(e.what()).find("s.toml:3") != std::string::npos);
+    }
+    SECTION("unknown section") {
+        const auto e = parseError("\n[rocks]\nucs_MPa = 40\n");
+        CHECK(e.line == 2);
+        CHECK(e.key == "rocks");
+    }
+    SECTION("top-level stray key") {
+        const auto e = parseError("ucs_MPa = 3\n");
+        CHECK(e.key == "ucs_MPa");
+        CHECK(e.line == 1);
+    }
+    SECTION("wrong type") {
+        const auto e = parseError("[rock]\n\nucs_MPa = \"strong\"\n");
+        CHECK(e.line == 3);
+        CHECK(e.key == "rock.ucs_MPa");
+        CHECK(std::string(e.what()).find("expected a number") != std::string::npos);
+    }
+    SECTION("integer expected") {
+        const auto e = parseError("[output]\nvtk_snapshots = 2.5\n");
+        CHECK(e.key == "output.vtk_snapshots");
+    }
+    SECTION("out of range") {
+        const auto e = parseError("[rock]\npoisson_ratio = 0.7\n");
+        CHECK(e.line == 2);
+        CHECK(e.key == "rock.poisson_ratio");
+        CHECK(std::string(e.what()).find("outside the allowed range") != std::string::npos);
+    }
+    SECTION("exclusive lower bound") {
+        const auto e = parseError("[rock]\nucs_MPa = 0\n");
+        CHECK(e.key == "rock.ucs_MPa");
+    }
+    SECTION("bad choice") {
+        const auto e = parseError("[jet]\nmode = \"JXP\"\n");
+        CHECK(e.key == "jet.mode");
+        CHECK(std::string(e.what()).find("\"JCP\"") != std::string::npos);
+    }
+    SECTION("malformed TOML") {
+        const auto e = parseError("[rock]\nucs_MPa = = 3\n");
+        CHECK(e.line == 2);
+        CHECK(std::string(e.what()).find("malformed TOML") != std::string::npos);
+    }
+    SECTION("non-ASCII bytes are refused before parsing") {
+        const auto e = parseError("[rock]\n# comment\nucs_MPa = 37\xc3\x28\n");
+        CHECK(e.line == 3);
+        CHECK(std::string(e.what()).find("ASCII") != std::string::npos);
+    }
+    SECTION("relation between keys") {
+        const auto e = parseError("[rock]\nvoxel_mm = 8\n[specimen]\nlength_mm = 10\n");
+        CHECK(e.key == "specimen.length_mm");
+        CHECK(e.line == 4);
+    }
+}
+
+TEST_CASE("missing scene file", "[scene][errors]") {
+    try {
+        readSceneFile("/nonexistent/scene.toml");
+        FAIL("expected an InputError");
+    } catch (const InputError& e) {
+        CHECK(e.file == "/nonexistent/scene.toml");
+        CHECK(std::string(e.what()).find("cannot open") != std::string::npos);
+    }
+}
+
+TEST_CASE("overrides: values, bare choices and their errors", "[scene][errors]") {
+    SceneDesc s;
+    applyOverride(s, "rock.ucs_MPa=45.5", 1);
+    applyOverride(s, "jet.mode=JSP", 2);
+    applyOverride(s, "jet.mode=\"JFP\"", 3);
+    applyOverride(s, "output.vdb=false", 4);
+    CHECK(s.rock.ucs == Approx(45.5e6));
+    CHECK(s.jet.mode == "JFP");
+    CHECK_FALSE(s.output.vdb);
+
+    CHECK(overrideError("rock.ucs_MPa").file == "--set #3");
+    CHECK(overrideError("rock.nothing=3").key == "rock.nothing");
+    CHECK(overrideError("rock.ucs_MPa=abc").key == "rock.ucs_MPa");
+    CHECK(overrideError("rock.ucs_MPa=-4").key == "rock.ucs_MPa");
+    CHECK(overrideError("jet.mode=sideways").key == "jet.mode");
+    CHECK(overrideError("output.vdb=3").key == "output.vdb");
+    CHECK(overrideError("rock.ucs_MPa=3\xff").key == "");
+}
+
+TEST_CASE("the resolved scene reads back to the same scene", "[scene]") {
+    SceneDesc s;
+    applyOverride(s, "rock.ucs_MPa=41.25", 1);
+    applyOverride(s, "pick.speed_m_per_min=3", 2);
+    applyOverride(s, "jet.mode=JRP", 3);
+    applyOverride(s, "output.history_points=77", 4);
+    const SceneDesc back = parseSceneText(sceneToToml(s, false), "resolved");
+    for (const ParamSpec& p : paramTable()) CHECK(p.valueText(back) == p.valueText(s));
+    // The documented form is also valid TOML and lists every key.
+    const std::string doc = sceneToToml(SceneDesc{}, true);
+    for (const ParamSpec& p : paramTable()) {
+        const std::string key = p.key;
+        CHECK(doc.find(key.substr(key.find('.') + 1) + " = ") != std::string::npos);
+    }
+    CHECK_NOTHROW(parseSceneText(doc, "documented"));
+}
+
+TEST_CASE("every parameter has a unit, a doc line and a default inside its range", "[scene]") {
+    const SceneDesc defaults;
+    for (const ParamSpec& p : paramTable()) {
+        INFO(p.key);
+        CHECK(std::string(p.unit).size() > 0);
+        CHECK(std::string(p.doc).size() > 10);
+        if (p.kind == ParamKind::Real)
+            CHECK(p.checkReal(*p.real(const_cast<SceneDesc&>(defaults)) / p.toSI) == "");
+        if (p.kind == ParamKind::Choice)
+            CHECK(p.checkChoice(*p.choice(const_cast<SceneDesc&>(defaults))) == "");
+    }
+}
+
+TEST_CASE("the CLI exits 2 on bad input and writes nothing", "[scene][cli]") {
+    const fs::path dir = tempDir("cli");
+    const fs::path out = dir / "out";
+    {
+        std::ofstream f(dir / "bad.toml");
+        f << "[rock]\nucs_MPa = 40\nfriction = 3\n";
+    }
+    CHECK(runJetpick("run " + (dir / "bad.toml").string() + " --out " + out.string()) == 2);
+    CHECK_FALSE(fs::exists(out));
+    CHECK(runJetpick("run --set rock.poisson_ratio=0.9 --out " + out.string()) == 2);
+    CHECK_FALSE(fs::exists(out));
+    CHECK(runJetpick("run " + (dir / "missing.toml").string() + " --out " + out.string()) == 2);
+    CHECK_FALSE(fs::exists(out));
+    CHECK(runJetpick("run --threads -3 --out " + out.string()) == 2);
+    CHECK_FALSE(fs::exists(out));
+    CHECK(runJetpick("run --no-such-flag") == 2);
+    CHECK(runJetpick("verify no-such-case") == 2);
+    CHECK(runJetpick("scene --print-defaults") == 0);
+    fs::remove_all(dir);
+}

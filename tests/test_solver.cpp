@@ -1,0 +1,200 @@
+// The explicit rock solver: thread independence, energy balance, erosion, boundaries, health checks.
+#include "rock/RockModel.h"
+#include "sim/Specimen.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <omp.h>
+#include <random>
+
+using namespace jetpick;
+
+namespace {
+
+RockMaterial studyRock(double voxel = 0.5e-3) {
+    return makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20.0, 35.0, 5.0, 0.2, 0.01, 0.99, 0.2,
+                            voxel);
+}
+
+std::vector<Ijk> box(int nx, int ny, int nz) {
+    std::vector<Ijk> c;
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j)
+            for (int k = 0; k < nz; ++k) c.push_back({i, j, k});
+    return c;
+}
+
+/// A block driven hard enough that cells go plastic, crack and erode.
+std::unique_ptr<RockModel> violentBlock() {
+    RockDynamics d;
+    auto m = buildRockModel(box(20, 18, 16), studyRock(), d);
+    std::mt19937 rng(11);
+    for (size_t n = 0; n < m->numNodes; ++n) {
+        m->vx[n] = (double(rng() % 2001) - 1000.0) * 8e-3;
+        m->vy[n] = (double(rng() % 2001) - 1000.0) * 8e-3;
+        m->vz[n] = (double(rng() % 2001) - 1000.0) * 8e-3;
+    }
+    VelocityBoundary punch{"punch", {}, 2, -3.0, 0.0, 0.0};
+    for (size_t n = 0; n < m->numNodes; ++n) {
+        const Ijk& p = m->topology.nodeIjk[n];
+        if (p.k == 16 && p.i > 5 && p.i < 12 && p.j > 5 && p.j < 12) punch.nodes.push_back(uint32_t(n));
+    }
+    m->velocityBoundaries = {punch};
+    return m;
+}
+
+template <class T>
+bool sameBits(const PaddedArray<T>& a, const PaddedArray<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.bytes()) == 0;
+}
+
+} // namespace
+
+TEST_CASE("one and two threads give bit-identical states", "[solver][threads]") {
+    const int saved = omp_get_max_threads();
+    auto run = [](int threads) {
+        omp_set_num_threads(threads);
+        auto m = violentBlock();
+        for (int s = 0; s < 400; ++s) rockStep(*m);
+        updateEnergy(*m);
+        return m;
+    };
+    auto a = run(1);
+    auto b = run(2);
+    omp_set_num_threads(saved);
+    REQUIRE(a->erodedCells > 0);         // the run exercised erosion...
+    REQUIRE(a->energy.plasticCrack > 0); // ...and the plastic returns
+    CHECK(a->erodedCells == b->erodedCells);
+    CHECK(sameBits(a->ux, b->ux));
+    CHECK(sameBits(a->vz, b->vz));
+    CHECK(sameBits(a->sxx, b->sxx));
+    CHECK(sameBits(a->sxz, b->sxz));
+    CHECK(sameBits(a->crackStrain, b->crackStrain));
+    CHECK(sameBits(a->plasticStrain, b->plasticStrain));
+    CHECK(sameBits(a->hourglass, b->hourglass));
+    CHECK(a->energy.internal == b->energy.internal);
+    CHECK(a->energy.plasticCrack == b->energy.plasticCrack);
+    CHECK(a->energy.externalWork == b->energy.externalWork);
+}
+
+TEST_CASE("energy balance holds through plasticity, cracking and erosion", "[solver][energy]") {
+    auto m = violentBlock();
+    updateEnergy(*m);
+    const double initialKinetic = m->energy.kinetic;
+    for (int s = 0; s < 400; ++s) rockStep(*m);
+    updateEnergy(*m);
+    REQUIRE(m->erodedCells > 0);
+    // The block started with kinetic energy: it enters the balance as work done before t = 0.
+    EnergyAccount e = m->energy;
+    e.externalWork += initialKinetic;
+    CHECK(e.balanceErrorRel() < 1e-3);
+    CHECK(e.eroded > 0);
+}
+
+TEST_CASE("compression specimen: energy balance and the UCS", "[solver][energy]") {
+    SpecimenDesc spec;
+    RockDesc rock;
+    rock.voxelSize = 1e-3;
+    SpecimenTest test(spec, rock);
+    while (!test.done()) test.step();
+    updateEnergy(test.rock());
+    CHECK(test.rock().energy.balanceErrorRel() < 1e-3);
+    CHECK(test.peakStress() == Approx(rock.ucs).epsilon(0.03));
+}
+
+TEST_CASE("erosion removes the cell and its orphaned nodes", "[solver][erosion]") {
+    // A lone cell pulled apart along x erodes once its crack opens; all eight nodes go with it.
+    RockDynamics d;
+    auto m = buildRockModel({{0, 0, 0}}, studyRock(), d);
+    VelocityBoundary left{"left", {}, 0, -0.5, 0.0, 0.0}, right{"right", {}, 0, 0.5, 0.0, 0.0};
+    for (size_t n = 0; n < m->numNodes; ++n)
+        (m->topology.nodeIjk[n].i == 0 ? left : right).nodes.push_back(uint32_t(n));
+    m->velocityBoundaries = {left, right};
+    for (int s = 0; s < 200000 && m->erodedCells == 0; ++s) rockStep(*m);
+    REQUIRE(m->erodedCells == 1);
+    CHECK(m->removedNodes == 8);
+    for (size_t n = 0; n < m->numNodes; ++n) {
+        CHECK(m->nodeCellCount[n] == 0);
+        CHECK(m->vx[n] == 0.0);
+    }
+    CHECK(m->status[0] == uint8_t(CellStatus::Eroded));
+    CHECK(m->sxx[0] == 0.0);
+    // Stepping on with nothing left is harmless.
+    for (int s = 0; s < 10; ++s) rockStep(*m);
+    updateEnergy(*m);
+    CHECK(m->energy.internal == 0.0);
+    CHECK(m->energy.kinetic == 0.0);
+}
+
+TEST_CASE("dashpot boundary absorbs a plane P wave", "[solver][boundary]") {
+    // A laterally constrained bar, driven for a short pulse at x = 0, with a Lysmer dashpot
+    // rho c_p A at the far end: the wave leaves and almost nothing comes back.
+    const RockMaterial mat = studyRock();
+    RockDynamics d;
+    const int nx = 160;
+    auto m = buildRockModel(box(nx, 1, 1), mat, d);
+    VelocityBoundary drive{"drive", {}, 0, 0.05, 0.0, 0.0}, ry{"ry", {}, 1, 0.0, 0.0, 0.0},
+        rz{"rz", {}, 2, 0.0, 0.0, 0.0};
+    const double c = std::sqrt(mat.pWaveModulus / mat.density);
+    const double area = d.voxel * d.voxel / 4.0; // each of the 4 end nodes carries a quarter face
+    for (size_t n = 0; n < m->numNodes; ++n) {
+        const Ijk& p = m->topology.nodeIjk[n];
+        ry.nodes.push_back(uint32_t(n));
+        rz.nodes.push_back(uint32_t(n));
+        if (p.i == 0) drive.nodes.push_back(uint32_t(n));
+        if (p.i == nx) m->dashpots.push_back({uint32_t(n), {mat.density * c * area, 0.0, 0.0}});
+    }
+    m->velocityBoundaries = {drive, ry, rz};
+    const double pulse = 20 * d.voxel / c;
+    while (m->time < pulse) rockStep(*m);
+    m->velocityBoundaries[0].velocity = 0.0; // the driven end now holds still
+    updateEnergy(*m);
+    const double injected = m->energy.externalWork;
+    while (m->time < pulse + 1.6 * nx * d.voxel / c) rockStep(*m);
+    updateEnergy(*m);
+    // Energy left in the bar after the wave has reached the far end: the reflection.
+    const double left = m->energy.internal + m->energy.kinetic;
+    INFO("injected " << injected << " left " << left << " absorbed " << m->energy.boundary << " viscous "
+                     << m->energy.viscous);
+    CHECK(left < 0.01 * injected);
+    // What the bulk viscosity did not take on the way, the dashpot absorbed.
+    CHECK(m->energy.boundary + m->energy.viscous > 0.99 * injected);
+}
+
+TEST_CASE("non-finite state is reported with step and place", "[solver][health]") {
+    RockDynamics d;
+    auto m = buildRockModel(box(4, 4, 4), studyRock(), d);
+    rockStep(*m);
+    m->vy[7] = std::nan("");
+    try {
+        rockStep(*m);
+        FAIL("expected a NumericalError");
+    } catch (const NumericalError& e) {
+        CHECK(e.step == 2); // the second step is the one that met the NaN
+        CHECK(std::string(e.what()).find("node") != std::string::npos);
+        CHECK(std::string(e.what()).find("voxel") != std::string::npos);
+    }
+}
+
+TEST_CASE("sparse topology: tables agree with the voxel index", "[solver][topology]") {
+    std::vector<Ijk> cells = {{0, 0, 0}, {1, 0, 0}, {5, 5, 5}, {-3, 2, 1}, {1, 0, 0}};
+    RockDynamics d;
+    auto m = buildRockModel(cells, studyRock(), d);
+    CHECK(m->numCells == 4); // duplicates merge
+    CHECK(m->numNodes == 12 + 8 + 8);
+    for (size_t e = 0; e < m->numCells; ++e) {
+        CHECK(m->index->cellIndex(m->topology.cellIjk[e]) == e);
+        for (int a = 0; a < 8; ++a) {
+            const uint32_t n = m->topology.cellNodes[8 * e + a];
+            const Ijk& c = m->topology.cellIjk[e];
+            const Ijk& p = m->topology.nodeIjk[n];
+            CHECK(p.i == c.i + (a & 1));
+            CHECK(p.j == c.j + ((a >> 1) & 1));
+            CHECK(p.k == c.k + ((a >> 2) & 1));
+            CHECK(m->topology.nodeCells[8 * n + (7 - a)] == e);
+        }
+    }
+    CHECK(m->index->cellIndex({9, 9, 9}) == kNoIndex);
+    CHECK(m->index->nodeIndex({2, 1, 1}) != kNoIndex);
+}

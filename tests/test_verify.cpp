@@ -1,0 +1,46 @@
+// The verification cases, through the library and through `jetpick verify --json`.
+#include "sim/Verification.h"
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+using namespace jetpick;
+
+namespace {
+std::string capture(const std::string& cmd) {
+    std::string out;
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+    char buf[4096];
+    while (pipe && fgets(buf, sizeof buf, pipe.get())) out += buf;
+    return out;
+}
+} // namespace
+
+TEST_CASE("every verification case passes on the study's rock", "[verify]") {
+    const SceneDesc scene;
+    for (const auto& c : verificationCases()) {
+        for (const CheckResult& r : runVerification(c.name, scene)) {
+            INFO(r.name << ": measured " << r.measured << " expected " << r.expected << " +- "
+                        << r.tolerance);
+            CHECK(r.passed);
+        }
+    }
+}
+
+TEST_CASE("an unknown verification case is refused", "[verify]") {
+    CHECK_THROWS_AS(runVerification("no-such-case", SceneDesc{}), std::invalid_argument);
+}
+
+TEST_CASE("jetpick verify --json prints the promised fields", "[verify][cli]") {
+    const std::string out = capture(std::string(JETPICK_BINARY) + " verify patch wave --json");
+    const auto arr = nlohmann::json::parse(out);
+    REQUIRE(arr.is_array());
+    REQUIRE(arr.size() == 4);
+    for (const auto& r : arr) {
+        for (const char* key : {"name", "measured", "expected", "tolerance", "unit", "passed"})
+            CHECK(r.contains(key));
+        CHECK(r["passed"] == true);
+    }
+}
