@@ -10,8 +10,9 @@
 namespace jetpick {
 namespace {
 
-constexpr size_t kBlock = 512;  // cells or nodes per reduction block (and per OpenMP work item)
-constexpr size_t kCellSums = 5; // per block: dissipation, viscous work, erosions, hourglass, ahead work
+constexpr size_t kBlock = 512; // cells or nodes per reduction block (and per OpenMP work item)
+constexpr size_t kCellSums =
+    6; // per block: dissipation, viscous work, erosions, hourglass, ahead work, returns
 
 size_t numBlocks(size_t n) {
     return (n + kBlock - 1) / kBlock;
@@ -351,7 +352,7 @@ void cellPhase(RockModel& m) {
 #pragma omp parallel for schedule(static)
     for (size_t b = 0; b < nb; ++b) {
         const size_t end = std::min(nc, (b + 1) * kBlock);
-        double dissipated = 0, viscousWork = 0, erosions = 0, hgEnergy = 0, aheadWork = 0;
+        double dissipated = 0, viscousWork = 0, erosions = 0, hgEnergy = 0, aheadWork = 0, returns = 0;
         for (size_t e = b * kBlock; e < end; ++e) {
             if (status[e] != static_cast<uint8_t>(CellStatus::Active)) continue;
             const uint32_t* nd = cellNodes + hex::kNodes * e;
@@ -413,6 +414,7 @@ void cellPhase(RockModel& m) {
                        2.0 * ((old.xy + s.xy) * de.xy + (old.yz + s.yz) * de.yz + (old.xz + s.xz) * de.xz));
             aheadWork += work;
             if (plastic) {
+                returns += 1;
                 // Dissipation = stress work - change of stored elastic energy (exact for the
                 // elastic part, so only computed when a return happened).
                 dissipated += work - (elasticEnergyDensity(mat, s) - elasticEnergyDensity(mat, old));
@@ -428,6 +430,7 @@ void cellPhase(RockModel& m) {
         sums[2] = erosions;
         sums[3] = hgK > 0 ? hgEnergy / hgK : 0.0;
         sums[4] = aheadWork * volume;
+        sums[5] = returns;
     }
 }
 
@@ -482,6 +485,7 @@ void rockStep(RockModel& m) {
         viscous += sums[1];
         hourglass += sums[3];
         ahead += sums[4];
+        m.plasticReturns += static_cast<size_t>(sums[5]);
     }
     m.hourglassEnergy = hourglass;
     m.aheadWork = ahead;

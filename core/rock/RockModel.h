@@ -117,6 +117,7 @@ struct RockModel {
     size_t step = 0;
     size_t erodedCells = 0;
     size_t removedNodes = 0;
+    size_t plasticReturns = 0; ///< cell updates that went through a plastic or tension return
 
     double hourglassEnergy = 0; ///< at the last whole step, J
     double aheadWork = 0;       ///< stress work of the last half step not yet seen by the nodes, J

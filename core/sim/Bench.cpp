@@ -21,15 +21,16 @@ std::vector<BenchFigure> benchRock(const BenchOptions& opt) {
             for (int k = 0; k < n; ++k) cells.push_back({i, j, -k - 1});
     auto m = buildRockModel(cells, rockMaterialFromScene(rock, rock.voxelSize), rockDynamicsFromScene(rock));
 
-    // Random velocities of a few m/s strain the block by ~1e-3 per few steps: enough to send a
-    // share of the cells through the plastic and tension returns.
+    // A platen indents the top at 1 m/s and the block starts with random velocities of up to
+    // 0.1 m/s: the platen crushes and cracks the cells under it while the rest of the block
+    // carries elastic waves, as in a cut.
     std::mt19937 rng(7u);
     for (size_t i = 0; i < m->numNodes; ++i) {
-        m->vx[i] = (double(rng() % 2001) - 1000.0) * 2e-3;
-        m->vy[i] = (double(rng() % 2001) - 1000.0) * 2e-3;
-        m->vz[i] = (double(rng() % 2001) - 1000.0) * 2e-3;
+        m->vx[i] = (double(rng() % 2001) - 1000.0) * 1e-4;
+        m->vy[i] = (double(rng() % 2001) - 1000.0) * 1e-4;
+        m->vz[i] = (double(rng() % 2001) - 1000.0) * 1e-4;
     }
-    VelocityBoundary platen{"platen", {}, 2, -2.0, 0.0, 0.0};
+    VelocityBoundary platen{"platen", {}, 2, -1.0, 0.0, 0.0};
     VelocityBoundary base{"base", {}, 2, 0.0, 0.0, 0.0};
     for (size_t i = 0; i < m->numNodes; ++i) {
         const Ijk& p = m->topology.nodeIjk[i];
@@ -40,6 +41,7 @@ std::vector<BenchFigure> benchRock(const BenchOptions& opt) {
     m->velocityBoundaries = {platen, base};
 
     for (int s = 0; s < 10; ++s) rockStep(*m); // warm caches and page in
+    const size_t returnsBefore = m->plasticReturns, stepsBefore = m->step;
     std::vector<double> rates;
     for (int r = 0; r < opt.repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -49,13 +51,17 @@ std::vector<BenchFigure> benchRock(const BenchOptions& opt) {
     }
     std::sort(rates.begin(), rates.end());
     const double median = rates[rates.size() / 2];
-    return {{"rock_element_steps_per_s", median, "1/s"},
-            {"rock_element_steps_per_s_min", rates.front(), "1/s"},
-            {"rock_element_steps_per_s_max", rates.back(), "1/s"},
-            {"rock_bytes_per_element", double(rockMemoryBytes(*m)) / double(m->numCells), "B"},
-            {"rock_cells", double(m->numCells), "-"},
-            {"rock_eroded_cells", double(m->erodedCells), "-"},
-            {"threads", double(omp_get_max_threads()), "-"}};
+    return {
+        {"rock_element_steps_per_s", median, "1/s"},
+        {"rock_element_steps_per_s_min", rates.front(), "1/s"},
+        {"rock_element_steps_per_s_max", rates.back(), "1/s"},
+        {"rock_bytes_per_element", double(rockMemoryBytes(*m)) / double(m->numCells), "B"},
+        {"rock_cells", double(m->numCells), "-"},
+        {"rock_eroded_cells", double(m->erodedCells), "-"},
+        {"rock_return_fraction",
+         double(m->plasticReturns - returnsBefore) / (double(m->numCells) * double(m->step - stepsBefore)),
+         "-"},
+        {"threads", double(omp_get_max_threads()), "-"}};
 }
 
 } // namespace jetpick
