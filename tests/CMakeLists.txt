@@ -1,6 +1,7 @@
 include(Catch)
 add_executable(jetpick_tests
   main.cpp
+  test_band.cpp
   test_hex.cpp
   test_io.cpp
   test_material.cpp

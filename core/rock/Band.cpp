@@ -1,0 +1,93 @@
+#include "rock/Band.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace jetpick {
+
+CutBand cutBand(const BandSpec& s) {
+    const double h = s.voxel, margin = s.bandDepths * s.depth;
+    auto cellsIn = [h](double length) {
+        return std::max(1, static_cast<int>(std::floor(length / h + 1e-9)));
+    };
+    CutBand b;
+    const int blockX = cellsIn(s.blockLength), halfY = cellsIn(0.5 * s.blockWidth),
+              blockZ = cellsIn(s.blockHeight);
+    const int wantX = static_cast<int>(std::ceil((s.travel + margin) / h - 1e-9));
+    const int wantY = static_cast<int>(std::ceil(margin / h - 1e-9));
+    const int wantZ = static_cast<int>(std::ceil((s.depth + margin) / h - 1e-9));
+    b.lo = {0, -std::min(wantY, halfY), -std::min(wantZ, blockZ)};
+    b.hi = {std::min(wantX, blockX), std::min(wantY, halfY), 0};
+    b.blockFace[0] = true; // the pick enters through the block's end face
+    b.blockFace[1] = wantX >= blockX;
+    b.blockFace[2] = b.blockFace[3] = wantY >= halfY;
+    b.blockFace[4] = wantZ >= blockZ;
+    b.blockFace[5] = true;
+    return b;
+}
+
+std::vector<Ijk> bandCells(const CutBand& b) {
+    std::vector<Ijk> cells;
+    cells.reserve(size_t(b.hi.i - b.lo.i) * size_t(b.hi.j - b.lo.j) * size_t(b.hi.k - b.lo.k));
+    for (int i = b.lo.i; i < b.hi.i; ++i)
+        for (int j = b.lo.j; j < b.hi.j; ++j)
+            for (int k = b.lo.k; k < b.hi.k; ++k) cells.push_back({i, j, k});
+    return cells;
+}
+
+void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind) {
+    if (kind != "absorbing" && kind != "fixed") throw std::invalid_argument("rock boundary '" + kind + "'");
+    m.velocityBoundaries.clear();
+    m.dashpots.clear();
+    const int lo[3] = {b.lo.i, b.lo.j, b.lo.k}, hi[3] = {b.hi.i, b.hi.j, b.hi.k};
+    const double h = m.dynamics.voxel;
+    const double rho = m.material.density * m.dynamics.massScaling;
+    const double nu = m.material.poisson;
+    const double cp = m.pWaveSpeed, cs = cp * std::sqrt((1.0 - 2.0 * nu) / (2.0 * (1.0 - nu)));
+
+    // Which faces get which treatment.
+    bool fixedFace[6] = {}, dashpotFace[6] = {};
+    for (int f = 0; f < 5; ++f) { // the top (5) stays free
+        if (b.blockFace[f])
+            fixedFace[f] = f == 4;
+        else
+            (kind == "fixed" ? fixedFace : dashpotFace)[f] = true;
+    }
+
+    VelocityBoundary fixed[3] = {{"fixed_x", {}, 0, 0.0, 0.0, 0.0},
+                                 {"fixed_y", {}, 1, 0.0, 0.0, 0.0},
+                                 {"fixed_z", {}, 2, 0.0, 0.0, 0.0}};
+    for (size_t n = 0; n < m.numNodes; ++n) {
+        const Ijk& p = m.topology.nodeIjk[n];
+        const int c[3] = {p.i, p.j, p.k};
+        bool isFixed = false;
+        double coeff[3] = {0, 0, 0};
+        for (int axis = 0; axis < 3; ++axis)
+            for (int side = 0; side < 2; ++side) {
+                const int f = 2 * axis + side;
+                if (c[axis] != (side ? hi[axis] : lo[axis])) continue;
+                if (fixedFace[f]) isFixed = true;
+                if (!dashpotFace[f]) continue;
+                // The node's share of the face: a quarter of each face cell it touches.
+                const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+                int touching = 0;
+                for (int d1 = -1; d1 <= 0; ++d1)
+                    for (int d2 = -1; d2 <= 0; ++d2) {
+                        const int q1 = c[a1] + d1, q2 = c[a2] + d2;
+                        touching += (q1 >= lo[a1] && q1 < hi[a1] && q2 >= lo[a2] && q2 < hi[a2]) ? 1 : 0;
+                    }
+                const double area = touching * 0.25 * h * h;
+                for (int i = 0; i < 3; ++i) coeff[i] += rho * (i == axis ? cp : cs) * area;
+            }
+        if (isFixed) {
+            for (auto& g : fixed) g.nodes.push_back(static_cast<uint32_t>(n));
+        } else if (coeff[0] + coeff[1] + coeff[2] > 0) {
+            m.dashpots.push_back({static_cast<uint32_t>(n), {coeff[0], coeff[1], coeff[2]}});
+        }
+    }
+    for (auto& g : fixed)
+        if (!g.nodes.empty()) m.velocityBoundaries.push_back(std::move(g));
+}
+
+} // namespace jetpick

@@ -1,0 +1,48 @@
+#pragma once
+// The active band of a linear cut: only the cells a cut at depth d along x can reach exist, not the
+// whole experimental block (DESIGN §2.1). Its faces are either faces of the real block (free
+// surfaces; the bottom rests on the rig and is fixed) or truncation faces inside the block, which get
+// the scene's boundary: Lysmer dashpots (absorbing) or fixed nodes.
+//
+// Geometry: the virgin surface is z = 0, rock below; the pick enters the block at its x = 0 face
+// and cuts along the block's centre line y = 0. Units: SI.
+
+#include "rock/RockModel.h"
+
+#include <string>
+#include <vector>
+
+namespace jetpick {
+
+struct BandSpec {
+    double voxel = 0.5e-3;      ///< cell edge h, m
+    double depth = 10e-3;       ///< cutting depth d, m
+    double travel = 80e-3;      ///< length of the cut, m
+    double bandDepths = 3.0;    ///< margin around the cut, in cutting depths
+    double blockLength = 0.580; ///< m
+    double blockWidth = 0.400;  ///< m
+    double blockHeight = 0.200; ///< m
+};
+
+/// Cell index box [lo, hi) and which of its faces are real block faces.
+struct CutBand {
+    Ijk lo, hi;
+    /// Per face: 0 -x, 1 +x, 2 -y, 3 +y, 4 -z (bottom), 5 +z (top): true when it is a face of the
+    /// real block. The top is always the free surface.
+    bool blockFace[6] = {};
+};
+
+/// The band for a cut: x from the entry face to the end of the cut plus the margin, |y| up to the
+/// margin, z from the surface down to the cut depth plus the margin; all clipped to the block.
+CutBand cutBand(const BandSpec& spec);
+
+/// The cells of the band.
+std::vector<Ijk> bandCells(const CutBand& band);
+
+/// Boundary of the band on `rock`: `kind` "absorbing" puts Lysmer dashpots (rho c_p normal,
+/// rho c_s tangential, times the node's share of the face) on the truncation faces, "fixed" fixes
+/// their nodes. A bottom that is the real block's bottom is fixed (the block rests on the rig).
+/// Replaces any boundary conditions set before.
+void applyBandBoundary(RockModel& rock, const CutBand& band, const std::string& kind);
+
+} // namespace jetpick
