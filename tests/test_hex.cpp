@@ -115,6 +115,7 @@ TEST_CASE("Irons time step bounds the assembled mesh's highest frequency", "[hex
         rock->material.kappa0 = rock->material.kappaResidual = 1e30;
         rock->material.tensileStrength = 1e30;
         rock->material.crackStrainFull = 1e30;
+        rock->material.invCrackStrainFull = 1e-30;
         rockStep(*rock);
         Eigen::VectorXd y(3 * nn);
         for (size_t n = 0; n < nn; ++n) {

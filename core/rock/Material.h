@@ -50,6 +50,8 @@ struct RockMaterial {
     double tensileStrength = 0;      ///< sigma_t, Pa
     double fractureEnergy = 0;       ///< G_f, J/m^2
     double crackStrainFull = 0;      ///< eps_f = 2 G_f / (sigma_t h) for the cell edge h, -
+    double invSofteningStrain = 0;   ///< 1 / softeningStrain (the hot loop multiplies)
+    double invCrackStrainFull = 0;   ///< 1 / crackStrainFull
     double erosionDamage = 0;        ///< -
     double erosionPlasticStrain = 0; ///< -
 };
@@ -81,6 +83,8 @@ inline RockMaterial makeRockMaterial(double density, double youngs, double poiss
     m.tensileStrength = tensileStrength;
     m.fractureEnergy = fractureEnergy;
     m.crackStrainFull = 2.0 * fractureEnergy / (tensileStrength * cellEdge);
+    m.invSofteningStrain = 1.0 / softeningStrain;
+    m.invCrackStrainFull = 1.0 / m.crackStrainFull;
     m.erosionDamage = erosionDamage;
     m.erosionPlasticStrain = erosionPlasticStrain;
     return m;
@@ -107,13 +111,13 @@ inline double elasticEnergyDensity(const RockMaterial& m, const Sym6& s) {
 
 /// Current DP cohesion term for equivalent plastic strain `epsP`, scaled by the cell's strength.
 inline double dpKappa(const RockMaterial& m, double epsP, double strength) {
-    const double f = std::min(epsP / m.softeningStrain, 1.0);
+    const double f = std::min(epsP * m.invSofteningStrain, 1.0);
     return strength * (m.kappa0 - (m.kappa0 - m.kappaResidual) * f);
 }
 
 /// Current tensile strength for crack strain `crack`, Pa.
 inline double tensileLimit(const RockMaterial& m, double crack, double strength) {
-    return strength * m.tensileStrength * std::max(1.0 - crack / m.crackStrainFull, 0.0);
+    return strength * m.tensileStrength * std::max(1.0 - crack * m.invCrackStrainFull, 0.0);
 }
 
 /// Drucker-Prager return. Updates `s` and `epsP`; returns true when the stress was returned.

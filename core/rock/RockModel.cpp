@@ -45,7 +45,8 @@ GatherView gatherView(const RockModel& m) {
 inline void gatherNode(const GatherView& g, size_t n, double& fx, double& fy, double& fz) {
     const uint32_t* cells = g.nodeCells + hex::kNodes * n;
     double tx = 0, ty = 0, tz = 0; // stress part, before the area factor
-    double hx = 0, hy = 0, hz = 0; // hourglass part
+    // The hourglass part is summed in float, the precision the generalised forces are stored in.
+    float hx = 0, hy = 0, hz = 0;
 #pragma GCC unroll 8
     for (int s = 0; s < hex::kNodes; ++s) {
         const size_t e = cells[s];
@@ -57,15 +58,15 @@ inline void gatherNode(const GatherView& g, size_t n, double& fx, double& fy, do
         ty += sxy * X + (g.syy[e] + q) * Y + syz * Z;
         tz += sxz * X + syz * Y + (g.szz[e] + q) * Z;
         const float* Q = g.hg + 12 * e;
-        const double G0 = hex::gamma(0, a), G1 = hex::gamma(1, a), G2 = hex::gamma(2, a),
-                     G3 = hex::gamma(3, a);
+        const float G0 = float(hex::gamma(0, a)), G1 = float(hex::gamma(1, a)), G2 = float(hex::gamma(2, a)),
+                    G3 = float(hex::gamma(3, a));
         hx += G0 * Q[0] + G1 * Q[1] + G2 * Q[2] + G3 * Q[3];
         hy += G0 * Q[4] + G1 * Q[5] + G2 * Q[6] + G3 * Q[7];
         hz += G0 * Q[8] + G1 * Q[9] + G2 * Q[10] + G3 * Q[11];
     }
-    fx = -g.area * tx - hx;
-    fy = -g.area * ty - hy;
-    fz = -g.area * tz - hz;
+    fx = -g.area * tx - double(hx);
+    fy = -g.area * ty - double(hy);
+    fz = -g.area * tz - double(hz);
 }
 
 /// Elastic stiffness and viscous damping of one cell, probed from the same formulas as the
@@ -333,6 +334,7 @@ void cellPhase(RockModel& m) {
     const double hgK = m.hourglassStiffness;
     const double viscous =
         m.dynamics.bulkViscosity * scaledDensity(m.material, m.dynamics) * m.pWaveSpeed * h;
+    const double dtOverViscous = viscous > 0 ? dt / viscous : 0.0; // qOld is 0 when viscous is
     const RockMaterial& mat = m.material;
     const uint32_t* cellNodes = m.topology.cellNodes.data();
     const double *ux = m.ux.data(), *uy = m.uy.data(), *uz = m.uz.data();
@@ -395,7 +397,7 @@ void cellPhase(RockModel& m) {
             // previous rate) over the mean of the previous and the current rates: the same
             // quantity the node forces put into the kinetic energy.
             const double qOld = bulk[e];
-            viscousWork += 0.5 * qOld * (viscous > 0 ? qOld * dt / viscous + trDe : 0.0);
+            viscousWork += 0.5 * qOld * (qOld * dtOverViscous + trDe);
             bulk[e] = static_cast<float>(q);
 
             Sym6 s{sxx[e], syy[e], szz[e], sxy[e], syz[e], sxz[e]};
