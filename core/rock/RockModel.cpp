@@ -376,11 +376,11 @@ void cellPhase(RockModel& m) {
                 }
             }
             float* Q = hg + 12 * e;
-            // Hourglass energy at step n, 1/2 Q(n)^2 / k: with the whole-step kinetic energy of the
-            // node phase it is what leapfrog conserves (see nodePhase).
+            // Hourglass energy 1/2 k H(n+1)^2, reported one step later as that of step n: with the
+            // whole-step kinetic energy of the node phase it is what leapfrog conserves.
             for (int i = 0; i < 3; ++i)
                 for (int k = 0; k < 4; ++k) {
-                    hgEnergy += 0.5 * double(Q[4 * i + k]) * Q[4 * i + k];
+                    hgEnergy += H[i][k] * H[i][k];
                     Q[4 * i + k] = static_cast<float>(hgK * H[i][k]);
                 }
 
@@ -430,13 +430,15 @@ void cellPhase(RockModel& m) {
         sums[0] = dissipated * volume;
         sums[1] = viscousWork * volume;
         sums[2] = erosions;
-        sums[3] = hgK > 0 ? hgEnergy / hgK : 0.0;
+        sums[3] = 0.5 * hgK * hgEnergy;
         sums[4] = aheadWork * volume;
         sums[5] = returns;
     }
 }
 
-void erosionPhase(RockModel& m) {
+/// Returns the hourglass energy that left with the eroded cells.
+double erosionPhase(RockModel& m) {
+    double removedHourglass = 0.0;
     const size_t nb = numBlocks(m.numCells);
     const double nodeShare = m.cellMass / 8.0;
     const double volume = std::pow(m.dynamics.voxel, 3);
@@ -449,7 +451,9 @@ void erosionPhase(RockModel& m) {
             double hgEnergy = 0.0;
             for (int i = 0; i < 12; ++i)
                 hgEnergy += 0.5 * double(m.hourglass[12 * e + i]) * m.hourglass[12 * e + i];
-            m.energy.eroded += elasticEnergyDensity(m.material, s) * volume + hgEnergy / m.hourglassStiffness;
+            const double cellHourglass = m.hourglassStiffness > 0 ? hgEnergy / m.hourglassStiffness : 0.0;
+            m.energy.eroded += elasticEnergyDensity(m.material, s) * volume + cellHourglass;
+            removedHourglass += cellHourglass; // it left with the cell
             m.sxx[e] = m.syy[e] = m.szz[e] = m.sxy[e] = m.syz[e] = m.sxz[e] = 0.0;
             for (int i = 0; i < 12; ++i) m.hourglass[12 * e + i] = 0.0f;
             m.bulkStress[e] = 0.0f;
@@ -466,6 +470,7 @@ void erosionPhase(RockModel& m) {
             }
         }
     }
+    return removedHourglass;
 }
 
 } // namespace
@@ -474,7 +479,7 @@ void rockStep(RockModel& m) {
     nodePhase(m);
     const double kineticFix = boundaryPhase(m);
     cellPhase(m);
-    erosionPhase(m);
+    const double removedHourglass = erosionPhase(m);
     m.time += m.dt;
     ++m.step;
 
@@ -489,7 +494,8 @@ void rockStep(RockModel& m) {
         ahead += sums[4];
         m.plasticReturns += static_cast<size_t>(sums[5]);
     }
-    m.hourglassEnergy = hourglass;
+    m.hourglassEnergy = m.hourglassEnergyAhead;
+    m.hourglassEnergyAhead = hourglass - removedHourglass;
     m.aheadWork = ahead;
     if (!std::isfinite(kinetic + dissipated + viscous + hourglass + ahead + m.energy.externalWork))
         reportNonFinite(m);

@@ -119,8 +119,9 @@ struct RockModel {
     size_t removedNodes = 0;
     size_t plasticReturns = 0; ///< cell updates that went through a plastic or tension return
 
-    double hourglassEnergy = 0; ///< at the last whole step, J
-    double aheadWork = 0;       ///< stress work of the last half step not yet seen by the nodes, J
+    double hourglassEnergy = 0;      ///< at the last whole step, J
+    double hourglassEnergyAhead = 0; ///< of the newest displacements, reported after the next step, J
+    double aheadWork = 0;            ///< stress work of the last half step not yet seen by the nodes, J
 
     // Fixed-block partial sums (thread-count independent reductions).
     std::vector<double> cellBlockSums, nodeBlockSums;
