@@ -1,4 +1,5 @@
 // The hexahedral cell: stiffness against closed forms, zero-energy modes, time step bound.
+#include "TestSupport.h"
 #include "rock/Hex.h"
 #include "rock/RockModel.h"
 
@@ -7,12 +8,10 @@
 #include <random>
 
 using namespace jetpick;
+using jetpick::test::box;
+using jetpick::test::studyRock;
 
 namespace {
-RockMaterial studyRock() {
-    return makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20.0, 35.0, 5.0, 0.2, 0.01, 0.99, 0.2,
-                            0.5e-3);
-}
 
 Eigen::MatrixXd stiffness(const RockMaterial& m, const RockDynamics& d) {
     const auto k = cellStiffnessMatrix(m, d);
@@ -81,11 +80,7 @@ TEST_CASE("Irons time step bounds the assembled mesh's highest frequency", "[hex
     RockDynamics d;
     d.voxel = 0.5e-3;
     d.bulkViscosity = 0.0;
-    std::vector<Ijk> cells;
-    for (int i = 0; i < 5; ++i)
-        for (int j = 0; j < 4; ++j)
-            for (int k = 0; k < 3; ++k) cells.push_back({i, j, k});
-    auto rock = buildRockModel(cells, m, d);
+    auto rock = buildRockModel(box(5, 4, 3), m, d);
     const size_t nn = rock->numNodes;
     std::mt19937 rng(3);
     Eigen::VectorXd x(3 * nn);
@@ -146,11 +141,7 @@ TEST_CASE("explicit run at the chosen step stays bounded", "[hex]") {
     RockDynamics d;
     d.voxel = 0.5e-3;
     d.timeStepSafety = 0.99;
-    std::vector<Ijk> cells;
-    for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j)
-            for (int k = 0; k < 6; ++k) cells.push_back({i, j, k});
-    auto rock = buildRockModel(cells, m, d);
+    auto rock = buildRockModel(box(6, 6, 6), m, d);
     std::mt19937 rng(5);
     for (size_t n = 0; n < rock->numNodes; ++n) rock->vx[n] = 1e-3 * (double(rng() % 1000) / 1000.0 - 0.5);
     updateEnergy(*rock);

@@ -1,5 +1,6 @@
 // Writers: VTK read back with an independent reader (meshio), rock.vdb round trip, run folder.
 #include "Output.h"
+#include "TestSupport.h"
 #include "sim/Specimen.h"
 
 #include <catch2/catch.hpp>
@@ -12,21 +13,11 @@
 #include <unistd.h>
 
 using namespace jetpick;
+using jetpick::test::shell;
+using jetpick::test::tempDir;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path tempDir(const std::string& name) {
-    fs::path p = fs::temp_directory_path() / ("jetpick_test_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-}
-
-int shell(const std::string& cmd) {
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 /// An irregular rock with a known displacement field u = A x and damage rising along x.
 std::unique_ptr<RockModel> patterned(const double A[3][3]) {

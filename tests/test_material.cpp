@@ -1,18 +1,14 @@
 // Rock constitutive model: return mapping, apex, tension cutoff, softening law, crack band energy.
+#include "TestSupport.h"
 #include "rock/Material.h"
 
 #include <catch2/catch.hpp>
 #include <random>
 
 using namespace jetpick;
+using jetpick::test::studyRock;
 
 namespace {
-
-RockMaterial studyRock(double voxel = 0.5e-3) {
-    // The study's sandstone with the DESIGN defaults (phi 35, psi 5, sigma_t 3 MPa, G_f 20 J/m^2).
-    return makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20.0, 35.0, 5.0, 0.2, 0.01, 0.99, 0.2,
-                            voxel);
-}
 
 double yieldFunction(const RockMaterial& m, const Sym6& s, double epsP) {
     return m.beta * trace(s) + sqrtJ2(s) - dpKappa(m, epsP, 1.0);

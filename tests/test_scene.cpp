@@ -1,6 +1,7 @@
 // Scene files and overrides: every error path names file, line and key; round trips; the CLI's
 // exit codes and its promise to write nothing for bad input.
 #include "SceneFile.h"
+#include "TestSupport.h"
 #include "sim/ParamTable.h"
 
 #include <catch2/catch.hpp>
@@ -10,6 +11,7 @@
 #include <sys/wait.h>
 
 using namespace jetpick;
+using jetpick::test::tempDir;
 namespace fs = std::filesystem;
 
 namespace {
@@ -36,17 +38,8 @@ InputError overrideError(const std::string& assignment) {
     return InputError("", 0, "", "");
 }
 
-fs::path tempDir(const std::string& name) {
-    fs::path p = fs::temp_directory_path() / ("jetpick_test_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-}
-
 int runJetpick(const std::string& args) {
-    const std::string cmd = std::string(JETPICK_BINARY) + " " + args + " >/dev/null 2>&1";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return jetpick::test::shell(std::string(JETPICK_BINARY) + " " + args + " >/dev/null 2>&1");
 }
 
 } // namespace

@@ -1,4 +1,5 @@
 // The explicit rock solver: thread independence, energy balance, erosion, boundaries, health checks.
+#include "TestSupport.h"
 #include "rock/RockModel.h"
 #include "sim/Specimen.h"
 
@@ -9,21 +10,10 @@
 #include <random>
 
 using namespace jetpick;
+using jetpick::test::box;
+using jetpick::test::studyRock;
 
 namespace {
-
-RockMaterial studyRock(double voxel = 0.5e-3) {
-    return makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20.0, 35.0, 5.0, 0.2, 0.01, 0.99, 0.2,
-                            voxel);
-}
-
-std::vector<Ijk> box(int nx, int ny, int nz) {
-    std::vector<Ijk> c;
-    for (int i = 0; i < nx; ++i)
-        for (int j = 0; j < ny; ++j)
-            for (int k = 0; k < nz; ++k) c.push_back({i, j, k});
-    return c;
-}
 
 /// A block driven hard enough that cells go plastic, crack and erode.
 std::unique_ptr<RockModel> violentBlock() {

@@ -28,12 +28,7 @@ CutBand cutBand(const BandSpec& s) {
 }
 
 std::vector<Ijk> bandCells(const CutBand& b) {
-    std::vector<Ijk> cells;
-    cells.reserve(size_t(b.hi.i - b.lo.i) * size_t(b.hi.j - b.lo.j) * size_t(b.hi.k - b.lo.k));
-    for (int i = b.lo.i; i < b.hi.i; ++i)
-        for (int j = b.lo.j; j < b.hi.j; ++j)
-            for (int k = b.lo.k; k < b.hi.k; ++k) cells.push_back({i, j, k});
-    return cells;
+    return boxCells(b.lo, b.hi);
 }
 
 void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind) {

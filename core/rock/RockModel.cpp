@@ -507,7 +507,7 @@ void rockStep(RockModel& m) {
 void updateEnergy(RockModel& m) {
     const double volume = std::pow(m.dynamics.voxel, 3), nodeShare = m.cellMass / 8.0;
     const size_t nc = m.numCells, nn = m.numNodes;
-    std::vector<double> cellSum(numBlocks(nc), 0.0), nodeSum(numBlocks(nn), 0.0);
+    std::vector<double> cellSum(numBlocks(nc), 0.0);
 #pragma omp parallel for schedule(static)
     for (size_t b = 0; b < cellSum.size(); ++b) {
         double sum = 0;
@@ -518,13 +518,6 @@ void updateEnergy(RockModel& m) {
         }
         cellSum[b] = sum;
     }
-#pragma omp parallel for schedule(static)
-    for (size_t b = 0; b < nodeSum.size(); ++b) {
-        double sum = 0;
-        for (size_t n = b * kBlock; n < std::min(nn, (b + 1) * kBlock); ++n)
-            sum += m.nodeCellCount[n] * (m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n]);
-        nodeSum[b] = 0.5 * nodeShare * sum;
-    }
     // Stored energy at the whole step of the kinetic energy: elastic energy of the newest stresses
     // less the half step of work the node forces have not yet done, plus the hourglass energy.
     m.energy.internal = m.hourglassEnergy - m.aheadWork;
@@ -532,8 +525,10 @@ void updateEnergy(RockModel& m) {
     // After a step the kinetic energy is the whole-step value rockStep() left; before the first
     // step there is only the initial half-step velocity.
     if (m.step == 0) {
-        m.energy.kinetic = 0;
-        for (double s : nodeSum) m.energy.kinetic += s;
+        double kinetic2 = 0;
+        for (size_t n = 0; n < nn; ++n)
+            kinetic2 += m.nodeCellCount[n] * (m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n]);
+        m.energy.kinetic = 0.5 * nodeShare * kinetic2;
     }
 }
 

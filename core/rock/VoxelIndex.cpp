@@ -82,6 +82,16 @@ VoxelIndex::VoxelIndex(const std::vector<Ijk>& cells, RockTopology& topo) : mImp
 
 VoxelIndex::~VoxelIndex() = default;
 
+std::vector<Ijk> boxCells(const Ijk& lo, const Ijk& hi) {
+    std::vector<Ijk> cells;
+    if (hi.i <= lo.i || hi.j <= lo.j || hi.k <= lo.k) return cells;
+    cells.reserve(size_t(hi.i - lo.i) * size_t(hi.j - lo.j) * size_t(hi.k - lo.k));
+    for (int i = lo.i; i < hi.i; ++i)
+        for (int j = lo.j; j < hi.j; ++j)
+            for (int k = lo.k; k < hi.k; ++k) cells.push_back({i, j, k});
+    return cells;
+}
+
 uint32_t VoxelIndex::cellIndex(const Ijk& c) const {
     int32_t v;
     return mImpl->cells->tree().probeValue(toCoord(c), v) ? static_cast<uint32_t>(v) : kNoIndex;

@@ -22,6 +22,9 @@ struct Ijk {
 
 constexpr uint32_t kNoIndex = 0xffffffffu;
 
+/// Every cell of the box lo <= (i, j, k) < hi, k fastest.
+std::vector<Ijk> boxCells(const Ijk& lo, const Ijk& hi);
+
 /// Flat topology built from a set of cells.
 struct RockTopology {
     std::vector<Ijk> cellIjk;        ///< per cell, in OpenVDB order (leaf by leaf)

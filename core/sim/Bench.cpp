@@ -14,12 +14,8 @@ namespace jetpick {
 std::vector<BenchFigure> benchRock(const BenchOptions& opt) {
     const RockDesc rock; // the study's rock
     const int n = opt.cellsPerEdge;
-    std::vector<Ijk> cells;
-    cells.reserve(size_t(n) * n * n);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            for (int k = 0; k < n; ++k) cells.push_back({i, j, -k - 1});
-    auto m = buildRockModel(cells, rockMaterialFromScene(rock, rock.voxelSize), rockDynamicsFromScene(rock));
+    auto m = buildRockModel(boxCells({0, 0, -n}, {n, n, 0}), rockMaterialFromScene(rock, rock.voxelSize),
+                            rockDynamicsFromScene(rock));
 
     // A platen indents the top at 1 m/s and the block starts with random velocities of up to
     // 0.1 m/s: the platen crushes and cracks the cells under it while the rest of the block

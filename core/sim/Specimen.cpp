@@ -31,12 +31,8 @@ SpecimenTest::SpecimenTest(const SpecimenDesc& spec, const RockDesc& rockDesc) {
     mArea = double(nw) * nw * h * h;
     mFinalStrain = spec.finalStrain;
 
-    std::vector<Ijk> cells;
-    cells.reserve(size_t(nx) * nw * nw);
-    for (int i = 0; i < nx; ++i)
-        for (int j = 0; j < nw; ++j)
-            for (int k = 0; k < nw; ++k) cells.push_back({i, j, k});
-    mRock = buildRockModel(cells, rockMaterialFromScene(rockDesc, h), rockDynamicsFromScene(rockDesc));
+    mRock = buildRockModel(boxCells({0, 0, 0}, {nx, nw, nw}), rockMaterialFromScene(rockDesc, h),
+                           rockDynamicsFromScene(rockDesc));
     RockModel& m = *mRock;
 
     if (mTension && spec.strongerOutside != 1.0) {

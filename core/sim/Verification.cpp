@@ -78,11 +78,8 @@ std::vector<CheckResult> verifyWave(const SceneDesc& scene) {
     const RockDesc& r = scene.rock;
     const double h = r.voxelSize;
     const int nx = 240, nw = 2;
-    std::vector<Ijk> cells;
-    for (int i = 0; i < nx; ++i)
-        for (int j = 0; j < nw; ++j)
-            for (int k = 0; k < nw; ++k) cells.push_back({i, j, k});
-    auto m = buildRockModel(cells, rockMaterialFromScene(r, h), rockDynamicsFromScene(r));
+    auto m = buildRockModel(boxCells({0, 0, 0}, {nx, nw, nw}), rockMaterialFromScene(r, h),
+                            rockDynamicsFromScene(r));
 
     // One-dimensional strain: lateral rollers everywhere, a velocity step at x = 0.
     const double v0 = 0.05; // m/s: about 0.5 MPa, far inside the elastic range
