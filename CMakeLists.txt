@@ -42,6 +42,8 @@ endif()
 if(JETPICK_NATIVE)
   target_compile_options(jetpick_warnings INTERFACE -march=native)
 endif()
+# sqrt without the errno branch, so that the element loops vectorise (nothing reads errno).
+target_compile_options(jetpick_warnings INTERFACE -fno-math-errno)
 
 # Build provenance: regenerated at every build so the git hash and dirty flag are never stale.
 add_custom_target(

@@ -104,7 +104,7 @@ TEST_CASE("Irons time step bounds the assembled mesh's highest frequency", "[hex
         for (size_t e = 0; e < rock->numCells; ++e) {
             rock->sxx[e] = rock->syy[e] = rock->szz[e] = rock->sxy[e] = rock->syz[e] = rock->sxz[e] = 0;
             rock->bulkStress[e] = 0;
-            for (int i = 0; i < 12; ++i) rock->hourglass[12 * e + i] = 0;
+            for (auto& q : rock->hourglass) q[e] = 0;
         }
         // One elastic step from zero stress: large material strengths keep it elastic.
         rock->material.kappa0 = rock->material.kappaResidual = 1e30;

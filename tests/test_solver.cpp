@@ -62,7 +62,7 @@ TEST_CASE("one and two threads give bit-identical states", "[solver][threads]") 
     CHECK(sameBits(a->sxz, b->sxz));
     CHECK(sameBits(a->crackStrain, b->crackStrain));
     CHECK(sameBits(a->plasticStrain, b->plasticStrain));
-    CHECK(sameBits(a->hourglass, b->hourglass));
+    for (int i = 0; i < 12; ++i) CHECK(sameBits(a->hourglass[i], b->hourglass[i]));
     CHECK(a->energy.internal == b->energy.internal);
     CHECK(a->energy.plasticCrack == b->energy.plasticCrack);
     CHECK(a->energy.externalWork == b->energy.externalWork);
@@ -187,4 +187,95 @@ TEST_CASE("sparse topology: tables agree with the voxel index", "[solver][topolo
     }
     CHECK(m->index->cellIndex({9, 9, 9}) == kNoIndex);
     CHECK(m->index->nodeIndex({2, 1, 1}) != kNoIndex);
+}
+
+namespace {
+/// A block with holes, a step and columns of every length, so that the column runs, node segments
+/// and loose nodes of the solver all appear, with runs longer and shorter than a vector of lanes.
+std::vector<Ijk> raggedCells() {
+    std::mt19937 rng(5);
+    std::vector<Ijk> cells;
+    for (int i = 0; i < 9; ++i)
+        for (int j = 0; j < 7; ++j)
+            for (int k = 0; k < 23; ++k) {
+                const bool hole = rng() % 9 == 0;
+                const bool step = i > 5 && k > 11;
+                if (!hole && !step) cells.push_back({i, j, k});
+            }
+    return cells;
+}
+} // namespace
+
+TEST_CASE("column runs and node segments cover the topology exactly", "[solver][topology]") {
+    RockDynamics d;
+    auto m = buildRockModel(raggedCells(), studyRock(), d);
+    const RockTopology& t = m->topology;
+    // Every cell in exactly one run, in order; a run's nodes are the cells' corners.
+    size_t next = 0;
+    for (const CellRun& run : t.cellRuns) {
+        CHECK(run.first == next);
+        for (uint32_t r = 0; r < run.length; ++r) {
+            const size_t e = run.first + r;
+            for (int a = 0; a < 8; ++a)
+                CHECK(t.cellNodes[8 * e + a] == run.nodeBase[a & 3] + r + uint32_t(a >> 2));
+        }
+        next += run.length;
+    }
+    CHECK(next == m->numCells);
+    // Every node once, in a segment or loose; a segment's column bases match the node's cells.
+    std::vector<int> seen(m->numNodes, 0);
+    size_t padReads = 0;
+    for (const NodeSegment& seg : t.nodeSegments)
+        for (uint32_t r = 0; r < seg.length; ++r) {
+            const size_t n = seg.first + r;
+            ++seen[n];
+            for (int c = 0; c < 4; ++c) {
+                const uint32_t below = t.nodeCells[8 * n + c], above = t.nodeCells[8 * n + c + 4];
+                if (below == m->numCells) {
+                    CHECK(above == m->numCells);
+                    CHECK(seg.cellBase[c] + r + 1 < m->numCells + t.numPadCells);
+                    CHECK(seg.cellBase[c] > m->numCells - 1);
+                    ++padReads;
+                } else {
+                    CHECK(below == seg.cellBase[c] + r);
+                    CHECK(above == seg.cellBase[c] + r + 1);
+                }
+            }
+        }
+    for (uint32_t n : t.looseNodes) ++seen[n];
+    for (int s : seen) CHECK(s == 1);
+    CHECK(!t.looseNodes.empty());
+    CHECK(padReads > 0);
+}
+
+TEST_CASE("the vectorised node phase gives the index-table forces", "[solver][topology]") {
+    RockDynamics d;
+    auto m = buildRockModel(raggedCells(), studyRock(), d);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> stress(-5e6, 5e6);
+    std::uniform_real_distribution<float> force(-50.0f, 50.0f);
+    for (size_t e = 0; e < m->numCells; ++e) {
+        m->sxx[e] = stress(rng);
+        m->syy[e] = stress(rng);
+        m->szz[e] = stress(rng);
+        m->sxy[e] = stress(rng);
+        m->syz[e] = stress(rng);
+        m->sxz[e] = stress(rng);
+        m->bulkStress[e] = static_cast<float>(stress(rng) * 0.01);
+        for (auto& q : m->hourglass) q[e] = force(rng);
+    }
+    std::vector<double> expected(3 * m->numNodes);
+    for (size_t n = 0; n < m->numNodes; ++n) nodeInternalForce(*m, n, &expected[3 * n]);
+    rockStep(*m); // from rest: v = dt f / m
+    const double nodeShare = m->cellMass / 8.0;
+    double worst = 0;
+    for (size_t n = 0; n < m->numNodes; ++n) {
+        const double mass = m->nodeCellCount[n] * nodeShare;
+        const double v[3] = {m->vx[n], m->vy[n], m->vz[n]};
+        for (int i = 0; i < 3; ++i) {
+            const double f = v[i] * mass / m->dt;
+            worst = std::max(worst, std::abs(f - expected[3 * n + i]) / (5e6 * 0.25e-6 + 200.0));
+        }
+    }
+    CHECK(worst < 1e-12);
 }

@@ -22,16 +22,21 @@
 //
 // All functions are pure, inline and thread-safe: they are called from the element loop.
 
+#include "rock/Lanes.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
 namespace jetpick {
 
-/// Symmetric stress or strain in Voigt order xx, yy, zz, xy, yz, xz (tensor shear components).
-struct Sym6 {
-    double xx = 0, yy = 0, zz = 0, xy = 0, yz = 0, xz = 0;
+/// Symmetric stress or strain in Voigt order xx, yy, zz, xy, yz, xz (tensor shear components),
+/// of one cell (T = double) or of the lanes of several (rock/Lanes.h).
+template <class T>
+struct Sym6T {
+    T xx{}, yy{}, zz{}, xy{}, yz{}, xz{};
 };
+using Sym6 = Sym6T<double>;
 
 /// Constants of the rock model, SI, derived once from the scene (see makeRockMaterial()).
 struct RockMaterial {
@@ -90,16 +95,18 @@ inline RockMaterial makeRockMaterial(double density, double youngs, double poiss
     return m;
 }
 
-inline double trace(const Sym6& s) {
+template <class T>
+[[gnu::always_inline]] inline T trace(const Sym6T<T>& s) {
     return s.xx + s.yy + s.zz;
 }
 
 /// sqrt(J2) of a stress.
-inline double sqrtJ2(const Sym6& s) {
-    const double p = trace(s) / 3.0;
-    const double dx = s.xx - p, dy = s.yy - p, dz = s.zz - p;
-    const double j2 = 0.5 * (dx * dx + dy * dy + dz * dz) + s.xy * s.xy + s.yz * s.yz + s.xz * s.xz;
-    return std::sqrt(std::max(j2, 0.0));
+template <class T>
+[[gnu::always_inline]] inline T sqrtJ2(const Sym6T<T>& s) {
+    const T p = trace(s) / 3.0;
+    const T dx = s.xx - p, dy = s.yy - p, dz = s.zz - p;
+    const T j2 = 0.5 * (dx * dx + dy * dy + dz * dz) + s.xy * s.xy + s.yz * s.yz + s.xz * s.xz;
+    return lanes::vsqrt(lanes::vmax(j2, T{} + 0.0));
 }
 
 /// Elastic strain energy density 1/2 sigma : C^-1 : sigma = p^2 / (2K) + J2 / (2G), J/m^3.
@@ -110,14 +117,16 @@ inline double elasticEnergyDensity(const RockMaterial& m, const Sym6& s) {
 }
 
 /// Current DP cohesion term for equivalent plastic strain `epsP`, scaled by the cell's strength.
-inline double dpKappa(const RockMaterial& m, double epsP, double strength) {
-    const double f = std::min(epsP * m.invSofteningStrain, 1.0);
+template <class T>
+[[gnu::always_inline]] inline T dpKappa(const RockMaterial& m, T epsP, T strength) {
+    const T f = lanes::vmin(epsP * m.invSofteningStrain, T{} + 1.0);
     return strength * (m.kappa0 - (m.kappa0 - m.kappaResidual) * f);
 }
 
 /// Current tensile strength for crack strain `crack`, Pa.
-inline double tensileLimit(const RockMaterial& m, double crack, double strength) {
-    return strength * m.tensileStrength * std::max(1.0 - crack * m.invCrackStrainFull, 0.0);
+template <class T>
+[[gnu::always_inline]] inline T tensileLimit(const RockMaterial& m, T crack, T strength) {
+    return strength * m.tensileStrength * lanes::vmax(1.0 - crack * m.invCrackStrainFull, T{} + 0.0);
 }
 
 /// Drucker-Prager return. Updates `s` and `epsP`; returns true when the stress was returned.
@@ -174,12 +183,13 @@ inline bool returnDruckerPrager(const RockMaterial& m, double strength, Sym6& s,
 /// With g(l) = det(l I - s), whose roots are the principal stresses: the largest root is <= t
 /// exactly when t >= I1 / 3, g(t) >= 0 and g'(t) >= 0 (the inflection of g sits at I1 / 3, and
 /// left of the largest root g or g' is negative to the right of the inflection).
-inline bool principalsAtMost(const Sym6& s, double t) {
-    const double a = t - s.xx, b = t - s.yy, c = t - s.zz;
-    const double xy2 = s.xy * s.xy, yz2 = s.yz * s.yz, xz2 = s.xz * s.xz;
-    const double g = a * b * c - a * yz2 - b * xz2 - c * xy2 - 2.0 * s.xy * s.yz * s.xz;
-    const double dg = a * b + b * c + c * a - xy2 - yz2 - xz2;
-    return 3.0 * t >= trace(s) && g >= 0.0 && dg >= 0.0;
+template <class T>
+[[gnu::always_inline]] inline auto principalsAtMost(const Sym6T<T>& s, T t) {
+    const T a = t - s.xx, b = t - s.yy, c = t - s.zz;
+    const T xy2 = s.xy * s.xy, yz2 = s.yz * s.yz, xz2 = s.xz * s.xz;
+    const T g = a * b * c - a * yz2 - b * xz2 - c * xy2 - 2.0 * s.xy * s.yz * s.xz;
+    const T dg = a * b + b * c + c * a - xy2 - yz2 - xz2;
+    return lanes::MaskOf<T>((3.0 * t >= trace(s)) & (g >= 0.0) & (dg >= 0.0));
 }
 
 /// Principal stresses (ascending) and directions (columns).
@@ -264,12 +274,13 @@ inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, doubl
     return true;
 }
 
-/// One stress update: elastic trial from the strain increment `de`, then the plastic returns.
-/// `strength` scales kappa and sigma_t of this cell (1 for the nominal rock). Returns false when the
-/// step was certainly elastic.
-inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de, Sym6& s, double& epsP,
-                         double& crack) {
-    const double lamTr = m.lambda * trace(de);
+/// Elastic trial: adds the elastic stress increment of `de` to `s` and returns true when the result
+/// lies inside both surfaces, checked with cheap invariants (no branches, so that a loop over cells
+/// vectorises). When it returns false the step needs the plastic returns of updateStress().
+template <class T>
+[[gnu::always_inline]] inline auto elasticTrialHolds(const RockMaterial& m, T strength, const Sym6T<T>& de,
+                                                     Sym6T<T>& s, T epsP, T crack) {
+    const T lamTr = m.lambda * trace(de);
     const double g2 = 2.0 * m.shear;
     s.xx += lamTr + g2 * de.xx;
     s.yy += lamTr + g2 * de.yy;
@@ -277,12 +288,19 @@ inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de,
     s.xy += g2 * de.xy;
     s.yz += g2 * de.yz;
     s.xz += g2 * de.xz;
-    // Fast exit for the common elastic state (both surfaces checked with cheap invariants).
-    const double I1 = trace(s);
-    const double q = sqrtJ2(s);
-    if (m.beta * I1 + q <= dpKappa(m, epsP, strength) &&
-        principalsAtMost(s, tensileLimit(m, crack, strength)))
-        return false;
+    const T I1 = trace(s);
+    const T q = sqrtJ2(s);
+    const lanes::MaskOf<T> insideCone = m.beta * I1 + q <= dpKappa(m, epsP, strength);
+    const lanes::MaskOf<T> belowCutoff = principalsAtMost(s, tensileLimit(m, crack, strength));
+    return lanes::MaskOf<T>(insideCone & belowCutoff);
+}
+
+/// One stress update: elastic trial from the strain increment `de`, then the plastic returns.
+/// `strength` scales kappa and sigma_t of this cell (1 for the nominal rock). Returns false when the
+/// step was certainly elastic.
+inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de, Sym6& s, double& epsP,
+                         double& crack) {
+    if (elasticTrialHolds(m, strength, de, s, epsP, crack)) return false;
     // Alternate the two returns until the Rankine return leaves the stress alone; a Rankine
     // return can push the stress back outside the cone when the other principals are compressive.
     for (int pass = 0; pass < 4; ++pass) {

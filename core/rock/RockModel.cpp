@@ -23,50 +23,80 @@ struct GatherView {
     const uint32_t* nodeCells;
     const double *sxx, *syy, *szz, *sxy, *syz, *sxz;
     const float* bulk;
-    const float* hg;
+    const float* hg[12];
     double area; // h^2 / 4
 };
 
 GatherView gatherView(const RockModel& m) {
-    return {m.topology.nodeCells.data(),
-            m.sxx.data(),
-            m.syy.data(),
-            m.szz.data(),
-            m.sxy.data(),
-            m.syz.data(),
-            m.sxz.data(),
-            m.bulkStress.data(),
-            m.hourglass.data(),
-            0.25 * m.dynamics.voxel * m.dynamics.voxel};
+    GatherView g{m.topology.nodeCells.data(),
+                 m.sxx.data(),
+                 m.syy.data(),
+                 m.szz.data(),
+                 m.sxy.data(),
+                 m.syz.data(),
+                 m.sxz.data(),
+                 m.bulkStress.data(),
+                 {},
+                 0.25 * m.dynamics.voxel * m.dynamics.voxel};
+    for (int i = 0; i < 12; ++i) g.hg[i] = m.hourglass[i].data();
+    return g;
 }
 
-/// Internal force on node n from its (up to) eight cells. Missing cells point at the zero dummy
-/// cell, so the loop has no branch.
-inline void gatherNode(const GatherView& g, size_t n, double& fx, double& fy, double& fz) {
-    const uint32_t* cells = g.nodeCells + hex::kNodes * n;
-    double tx = 0, ty = 0, tz = 0; // stress part, before the area factor
-    // The hourglass part is summed in float, the precision the generalised forces are stored in.
-    float hx = 0, hy = 0, hz = 0;
-#pragma GCC unroll 8
-    for (int s = 0; s < hex::kNodes; ++s) {
-        const size_t e = cells[s];
-        const int a = 7 - s; // this node's local index in cell e
-        const double X = hex::xi(a), Y = hex::eta(a), Z = hex::zeta(a);
-        const double q = g.bulk[e];
-        const double sxy = g.sxy[e], syz = g.syz[e], sxz = g.sxz[e];
-        tx += (g.sxx[e] + q) * X + sxy * Y + sxz * Z;
-        ty += sxy * X + (g.syy[e] + q) * Y + syz * Z;
-        tz += sxz * X + syz * Y + (g.szz[e] + q) * Z;
-        const float* Q = g.hg + 12 * e;
-        const float G0 = float(hex::gamma(0, a)), G1 = float(hex::gamma(1, a)), G2 = float(hex::gamma(2, a)),
+/// Node-force sums of one node (T = double) or of eight consecutive ones (lanes::VecD): the
+/// stress part before the area factor, and the hourglass part, summed in float (the precision the
+/// generalised forces are stored in).
+template <class T>
+struct NodeSums {
+    using F = typename lanes::FloatOf<T>::type;
+    T tx{}, ty{}, tz{};
+    F hx{}, hy{}, hz{};
+};
+
+/// Adds the forces of cell e (and the cells after it, for vector lanes) on the node in its
+/// neighbourhood slot S (the cell sits at node + (sx - 1, sy - 1, sz - 1) for S = sx + 2 sy + 4 sz;
+/// the node is its local node 7 - S).
+template <int S, class T>
+[[gnu::always_inline]] inline void addCell(const GatherView& g, size_t e, NodeSums<T>& f) {
+    using lanes::load;
+    using lanes::loadFloat;
+    constexpr int a = 7 - S;
+    constexpr double X = hex::xi(a), Y = hex::eta(a), Z = hex::zeta(a);
+    constexpr float G0 = float(hex::gamma(0, a)), G1 = float(hex::gamma(1, a)), G2 = float(hex::gamma(2, a)),
                     G3 = float(hex::gamma(3, a));
-        hx += G0 * Q[0] + G1 * Q[1] + G2 * Q[2] + G3 * Q[3];
-        hy += G0 * Q[4] + G1 * Q[5] + G2 * Q[6] + G3 * Q[7];
-        hz += G0 * Q[8] + G1 * Q[9] + G2 * Q[10] + G3 * Q[11];
-    }
-    fx = -g.area * tx - double(hx);
-    fy = -g.area * ty - double(hy);
-    fz = -g.area * tz - double(hz);
+    const T q = lanes::toDouble(loadFloat<T>(g.bulk + e));
+    const T sxy = load<T>(g.sxy + e), syz = load<T>(g.syz + e), sxz = load<T>(g.sxz + e);
+    f.tx += (load<T>(g.sxx + e) + q) * X + sxy * Y + sxz * Z;
+    f.ty += sxy * X + (load<T>(g.syy + e) + q) * Y + syz * Z;
+    f.tz += sxz * X + syz * Y + (load<T>(g.szz + e) + q) * Z;
+    f.hx += G0 * loadFloat<T>(g.hg[0] + e) + G1 * loadFloat<T>(g.hg[1] + e) + G2 * loadFloat<T>(g.hg[2] + e) +
+            G3 * loadFloat<T>(g.hg[3] + e);
+    f.hy += G0 * loadFloat<T>(g.hg[4] + e) + G1 * loadFloat<T>(g.hg[5] + e) + G2 * loadFloat<T>(g.hg[6] + e) +
+            G3 * loadFloat<T>(g.hg[7] + e);
+    f.hz += G0 * loadFloat<T>(g.hg[8] + e) + G1 * loadFloat<T>(g.hg[9] + e) +
+            G2 * loadFloat<T>(g.hg[10] + e) + G3 * loadFloat<T>(g.hg[11] + e);
+}
+
+template <class T>
+[[gnu::always_inline]] inline void nodeForce(const GatherView& g, const NodeSums<T>& f, T& fx, T& fy, T& fz) {
+    fx = -g.area * f.tx - lanes::toDouble(f.hx);
+    fy = -g.area * f.ty - lanes::toDouble(f.hy);
+    fz = -g.area * f.tz - lanes::toDouble(f.hz);
+}
+
+/// Internal force on node n from its (up to) eight cells, through the index table. Missing cells
+/// point at the zero dummy cell, so the sum has no branch.
+inline void gatherNode(const GatherView& g, size_t n, double& fx, double& fy, double& fz) {
+    const uint32_t* c = g.nodeCells + hex::kNodes * n;
+    NodeSums<double> f;
+    addCell<0>(g, c[0], f);
+    addCell<1>(g, c[1], f);
+    addCell<2>(g, c[2], f);
+    addCell<3>(g, c[3], f);
+    addCell<4>(g, c[4], f);
+    addCell<5>(g, c[5], f);
+    addCell<6>(g, c[6], f);
+    addCell<7>(g, c[7], f);
+    nodeForce(g, f, fx, fy, fz);
 }
 
 /// Elastic stiffness and viscous damping of one cell, probed from the same formulas as the
@@ -197,7 +227,7 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
     timeStepBounds(material, dynamics, m->criticalDt, viscous);
     m->dt = dynamics.timeStepSafety * viscous;
 
-    const size_t nn = m->numNodes, nc = m->numCells + 1; // + the zero dummy cell
+    const size_t nn = m->numNodes, nc = m->numCells + m->topology.numPadCells; // + the zero pad cells
     int slot = 0;
     m->ux.assign(nn, slot++);
     m->uy.assign(nn, slot++);
@@ -214,11 +244,11 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
     m->sxz.assign(nc, slot++);
     m->plasticStrain.assign(nc, slot++);
     m->crackStrain.assign(nc, slot++);
-    m->hourglass.assign(12 * nc, slot++);
+    for (PaddedArray<float>& q : m->hourglass) q.assign(nc, slot++);
     m->bulkStress.assign(nc, slot++);
     m->strength.assign(nc, slot++, 1.0f);
     m->status.assign(nc, slot++, static_cast<uint8_t>(CellStatus::Active));
-    m->status[m->numCells] = static_cast<uint8_t>(CellStatus::Eroded);
+    for (size_t e = m->numCells; e < nc; ++e) m->status[e] = static_cast<uint8_t>(CellStatus::Eroded);
 
     for (size_t n = 0; n < nn; ++n) {
         int count = 0;
@@ -229,8 +259,22 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
     m->invMassByCount[0] = 0.0;
     for (int c = 1; c <= 8; ++c) m->invMassByCount[c] = 1.0 / (c * nodeShare);
 
-    m->cellBlockSums.assign(kCellSums * numBlocks(m->numCells), 0.0);
-    m->nodeBlockSums.assign(numBlocks(m->numNodes), 0.0);
+    // Work blocks: whole runs or segments, at least kBlock cells or nodes each.
+    const auto makeBlocks = [](const auto& items, std::vector<uint32_t>& starts) {
+        starts.assign(1, 0);
+        size_t size = 0;
+        for (size_t r = 0; r < items.size(); ++r) {
+            size += items[r].length;
+            if (size >= kBlock || r + 1 == items.size()) {
+                starts.push_back(static_cast<uint32_t>(r + 1));
+                size = 0;
+            }
+        }
+    };
+    makeBlocks(m->topology.cellRuns, m->cellBlockRuns);
+    makeBlocks(m->topology.nodeSegments, m->nodeBlockSegments);
+    m->cellBlockSums.assign(kCellSums * (m->cellBlockRuns.size() - 1), 0.0);
+    m->nodeBlockSums.assign(m->nodeBlockSegments.size() - 1 + numBlocks(m->topology.looseNodes.size()), 0.0);
     return m;
 }
 
@@ -240,37 +284,104 @@ void nodeInternalForce(const RockModel& m, size_t n, double f[3]) {
 
 namespace {
 
+/// Leapfrog update of node n (or of the lanes from n) from its force; returns
+/// m v(n - 1/2) . v(n + 1/2) over the node's mass share (2 x the whole-step kinetic energy over
+/// nodeShare).
+struct NodeAdvance {
+    double *ux, *uy, *uz, *vx, *vy, *vz;
+    const uint8_t* count;
+    const double* invMass;
+    double dt;
+    template <class T>
+    [[gnu::always_inline]] T operator()(size_t n, T fx, T fy, T fz) const {
+        using lanes::load;
+        using lanes::store;
+        T w, cells;
+        if constexpr (sizeof(T) == sizeof(double)) {
+            cells = count[n];
+            w = dt * invMass[count[n]];
+        } else {
+            for (int l = 0; l < lanes::kWidth; ++l) {
+                cells[l] = count[n + l];
+                w[l] = dt * invMass[count[n + l]];
+            }
+        }
+        const T ox = load<T>(vx + n), oy = load<T>(vy + n), oz = load<T>(vz + n);
+        const T nx = ox + w * fx, ny = oy + w * fy, nz = oz + w * fz;
+        store(vx + n, nx);
+        store(vy + n, ny);
+        store(vz + n, nz);
+        store(ux + n, load<T>(ux + n) + dt * nx);
+        store(uy + n, load<T>(uy + n) + dt * ny);
+        store(uz + n, load<T>(uz + n) + dt * nz);
+        return cells * (ox * nx + oy * ny + oz * nz);
+    }
+};
+
+/// Node r of a segment (or the lanes from r): its cells below and above in column c are cells
+/// base[c] + r and base[c] + r + 1, read with unit stride.
+template <class T>
+[[gnu::always_inline]] inline T segmentNodes(const GatherView& g, const NodeAdvance& advance,
+                                             const size_t base[4], size_t n0, size_t r) {
+    NodeSums<T> f;
+    addCell<0>(g, base[0] + r, f);
+    addCell<1>(g, base[1] + r, f);
+    addCell<2>(g, base[2] + r, f);
+    addCell<3>(g, base[3] + r, f);
+    addCell<4>(g, base[0] + r + 1, f);
+    addCell<5>(g, base[1] + r + 1, f);
+    addCell<6>(g, base[2] + r + 1, f);
+    addCell<7>(g, base[3] + r + 1, f);
+    T fx, fy, fz;
+    nodeForce(g, f, fx, fy, fz);
+    return advance(n0 + r, fx, fy, fz);
+}
+
 void nodePhase(RockModel& m) {
     const GatherView g = gatherView(m);
-    double *ux = m.ux.data(), *uy = m.uy.data(), *uz = m.uz.data();
-    double *vx = m.vx.data(), *vy = m.vy.data(), *vz = m.vz.data();
-    const uint8_t* count = m.nodeCellCount.data();
-    const double* invMass = m.invMassByCount;
-    const double dt = m.dt, nodeShare = m.cellMass / 8.0;
-    const size_t nn = m.numNodes, nb = numBlocks(nn);
+    const NodeAdvance advance{m.ux.data(),
+                              m.uy.data(),
+                              m.uz.data(),
+                              m.vx.data(),
+                              m.vy.data(),
+                              m.vz.data(),
+                              m.nodeCellCount.data(),
+                              m.invMassByCount,
+                              m.dt};
+    const double nodeShare = m.cellMass / 8.0;
+    const NodeSegment* segments = m.topology.nodeSegments.data();
+    const uint32_t* segmentBlocks = m.nodeBlockSegments.data();
+    const size_t segmentBlockCount = m.nodeBlockSegments.size() - 1;
+    const uint32_t* loose = m.topology.looseNodes.data();
+    const size_t numLoose = m.topology.looseNodes.size();
+    const size_t nb = segmentBlockCount + numBlocks(numLoose);
     double* blockSum = m.nodeBlockSums.data();
 
 #pragma omp parallel for schedule(static)
     for (size_t b = 0; b < nb; ++b) {
-        const size_t end = std::min(nn, (b + 1) * kBlock);
         // 2 x kinetic energy at the whole step, m v(n - 1/2) . v(n + 1/2): with the stored energy
         // at step n it is the energy leapfrog conserves exactly for a linear system. Also the
         // finiteness probe.
+        lanes::VecD kineticLanes{};
         double kinetic2 = 0;
-        for (size_t n = b * kBlock; n < end; ++n) {
-            double fx, fy, fz;
-            gatherNode(g, n, fx, fy, fz);
-            const double w = dt * invMass[count[n]];
-            const double ox = vx[n], oy = vy[n], oz = vz[n];
-            vx[n] = ox + w * fx;
-            vy[n] = oy + w * fy;
-            vz[n] = oz + w * fz;
-            ux[n] += dt * vx[n];
-            uy[n] += dt * vy[n];
-            uz[n] += dt * vz[n];
-            kinetic2 += count[n] * (ox * vx[n] + oy * vy[n] + oz * vz[n]);
+        if (b < segmentBlockCount) {
+            for (size_t si = segmentBlocks[b]; si < segmentBlocks[b + 1]; ++si) {
+                const NodeSegment& seg = segments[si];
+                const size_t base[4] = {seg.cellBase[0], seg.cellBase[1], seg.cellBase[2], seg.cellBase[3]};
+                size_t r = 0;
+                for (; r + lanes::kWidth <= seg.length; r += lanes::kWidth)
+                    kineticLanes += segmentNodes<lanes::VecD>(g, advance, base, seg.first, r);
+                for (; r < seg.length; ++r) kinetic2 += segmentNodes<double>(g, advance, base, seg.first, r);
+            }
+        } else {
+            const size_t lb = b - segmentBlockCount, end = std::min(numLoose, (lb + 1) * kBlock);
+            for (size_t i = lb * kBlock; i < end; ++i) {
+                double fx, fy, fz;
+                gatherNode(g, loose[i], fx, fy, fz);
+                kinetic2 += advance(loose[i], fx, fy, fz);
+            }
         }
-        blockSum[b] = 0.5 * nodeShare * kinetic2;
+        blockSum[b] = 0.5 * nodeShare * (lanes::sum(kineticLanes) + kinetic2);
     }
 }
 
@@ -327,135 +438,258 @@ double boundaryPhase(RockModel& m) {
     return kineticFix;
 }
 
+/// Velocity gradient sums L_ij = sum_a v_ia dN_a/dx_j (times 4 h) and hourglass displacements
+/// H_ik = sum_a Gamma_k(a) u_ia of one cell, or of the lanes of eight.
+template <class T>
+struct CellSums {
+    T L[3][3] = {};
+    T H[3][4] = {};
+};
+
+/// Adds local node A (at index n, or the lanes from n) of a cell.
+template <int A, class T>
+[[gnu::always_inline]] inline void addNode(const double* const v[3], const double* const u[3], size_t n,
+                                           CellSums<T>& c) {
+    constexpr double X = hex::xi(A), Y = hex::eta(A), Z = hex::zeta(A);
+    constexpr double G0 = hex::gamma(0, A), G1 = hex::gamma(1, A), G2 = hex::gamma(2, A),
+                     G3 = hex::gamma(3, A);
+    for (int i = 0; i < 3; ++i) {
+        const T vi = lanes::load<T>(v[i] + n), ui = lanes::load<T>(u[i] + n);
+        c.L[i][0] += vi * X;
+        c.L[i][1] += vi * Y;
+        c.L[i][2] += vi * Z;
+        c.H[i][0] += ui * G0;
+        c.H[i][1] += ui * G1;
+        c.H[i][2] += ui * G2;
+        c.H[i][3] += ui * G3;
+    }
+}
+
+/// What the cell loop reads and writes.
+struct CellView {
+    const RockMaterial* mat;
+    double gradScale, hgK, viscousRate, dtOverViscous;
+    const double* v[3];
+    const double* u[3];
+    double *sxx, *syy, *szz, *sxy, *syz, *sxz, *epsP, *crack;
+    float* hg[12];
+    float* bulk;
+    const float* strength;
+    const uint8_t* status;
+};
+
+/// Sums a cell pass adds to (per lane).
+template <class T>
+struct CellPassSums {
+    T viscousWork{}, hgEnergy{}, aheadWork{};
+};
+
+/// This step's stress work per volume from `old` to `s` over the increment de.
+template <class T>
+[[gnu::always_inline]] inline T stressWork(const Sym6T<T>& old, const Sym6T<T>& s, const Sym6T<T>& de) {
+    return 0.5 * ((old.xx + s.xx) * de.xx + (old.yy + s.yy) * de.yy + (old.zz + s.zz) * de.zz +
+                  2.0 * ((old.xy + s.xy) * de.xy + (old.yz + s.yz) * de.yz + (old.xz + s.xz) * de.xz));
+}
+
+/// Pass 1 over cell e (or the lanes from e), local index r in its run: strain increment,
+/// hourglass and bulk viscous forces, elastic trial. A cell whose trial leaves a surface keeps its
+/// old stress and is flagged for pass 2; its increment goes to `de` at slot t.
+template <class T>
+[[gnu::always_inline]] inline void cellPass(const CellView& c, const size_t nodeBase[4], size_t r, size_t e,
+                                            size_t t, double (*deOut)[64], uint8_t* needsReturn,
+                                            CellPassSums<T>& sums) {
+    using lanes::load;
+    using lanes::store;
+    using Mask = lanes::MaskOf<T>;
+    Mask live;
+    if constexpr (sizeof(T) == sizeof(double)) {
+        live = c.status[e] == static_cast<uint8_t>(CellStatus::Active);
+    } else {
+        for (int l = 0; l < lanes::kWidth; ++l)
+            live[l] = c.status[e + l] == static_cast<uint8_t>(CellStatus::Active) ? -1 : 0;
+    }
+    const T zero{};
+    CellSums<T> k;
+    // Local node a = col + 4 dz of cell r sits at nodeBase[col] + r + dz.
+    addNode<0>(c.v, c.u, nodeBase[0] + r, k);
+    addNode<1>(c.v, c.u, nodeBase[1] + r, k);
+    addNode<2>(c.v, c.u, nodeBase[2] + r, k);
+    addNode<3>(c.v, c.u, nodeBase[3] + r, k);
+    addNode<4>(c.v, c.u, nodeBase[0] + r + 1, k);
+    addNode<5>(c.v, c.u, nodeBase[1] + r + 1, k);
+    addNode<6>(c.v, c.u, nodeBase[2] + r + 1, k);
+    addNode<7>(c.v, c.u, nodeBase[3] + r + 1, k);
+    // Hourglass energy 1/2 k H(n+1)^2, reported one step later as that of step n: with the
+    // whole-step kinetic energy of the node phase it is what leapfrog conserves.
+    T h2{};
+    for (int i = 0; i < 3; ++i)
+        for (int m = 0; m < 4; ++m) {
+            h2 += k.H[i][m] * k.H[i][m];
+            store(c.hg[4 * i + m] + e, lanes::toFloat(live ? c.hgK * k.H[i][m] : zero));
+        }
+    sums.hgEnergy += live ? h2 : zero;
+
+    Sym6T<T> de;
+    de.xx = c.gradScale * k.L[0][0];
+    de.yy = c.gradScale * k.L[1][1];
+    de.zz = c.gradScale * k.L[2][2];
+    de.xy = 0.5 * c.gradScale * (k.L[0][1] + k.L[1][0]);
+    de.yz = 0.5 * c.gradScale * (k.L[1][2] + k.L[2][1]);
+    de.xz = 0.5 * c.gradScale * (k.L[0][2] + k.L[2][0]);
+    const T trDe = de.xx + de.yy + de.zz;
+    // Work of the bulk viscous stress that acted in this step's node phase (set from the previous
+    // rate) over the mean of the previous and the current rates: the same quantity the node forces
+    // put into the kinetic energy.
+    const T qOld = lanes::toDouble(lanes::loadFloat<T>(c.bulk + e));
+    sums.viscousWork += live ? 0.5 * qOld * (qOld * c.dtOverViscous + trDe) : zero;
+    store(c.bulk + e, lanes::toFloat(live ? c.viscousRate * trDe : zero));
+
+    const Sym6T<T> old{load<T>(c.sxx + e), load<T>(c.syy + e), load<T>(c.szz + e),
+                       load<T>(c.sxy + e), load<T>(c.syz + e), load<T>(c.sxz + e)};
+    Sym6T<T> s = old;
+    const Mask elastic = elasticTrialHolds(*c.mat, lanes::toDouble(lanes::loadFloat<T>(c.strength + e)), de,
+                                           s, load<T>(c.epsP + e), load<T>(c.crack + e));
+    const Mask keep = live & elastic;
+    // This step's stress work, not yet seen by the node forces: elastic energy at step n is that
+    // after this update minus this work.
+    sums.aheadWork += keep ? stressWork(old, s, de) : zero;
+    store(c.sxx + e, keep ? s.xx : old.xx);
+    store(c.syy + e, keep ? s.yy : old.yy);
+    store(c.szz + e, keep ? s.zz : old.zz);
+    store(c.sxy + e, keep ? s.xy : old.xy);
+    store(c.syz + e, keep ? s.yz : old.yz);
+    store(c.sxz + e, keep ? s.xz : old.xz);
+    store(deOut[0] + t, de.xx);
+    store(deOut[1] + t, de.yy);
+    store(deOut[2] + t, de.zz);
+    store(deOut[3] + t, de.xy);
+    store(deOut[4] + t, de.yz);
+    store(deOut[5] + t, de.xz);
+    const Mask flagged = lanes::andNot(live, elastic);
+    if constexpr (sizeof(T) == sizeof(double)) {
+        needsReturn[t] = flagged ? 1 : 0;
+    } else {
+        for (int l = 0; l < lanes::kWidth; ++l) needsReturn[t + l] = flagged[l] ? 1 : 0;
+    }
+}
+
 void cellPhase(RockModel& m) {
     const double h = m.dynamics.voxel, dt = m.dt;
-    const double gradScale = dt / (4.0 * h); // velocity sums -> strain increment
     const double volume = h * h * h;
-    const double hgK = m.hourglassStiffness;
     const double viscous =
         m.dynamics.bulkViscosity * scaledDensity(m.material, m.dynamics) * m.pWaveSpeed * h;
-    const double dtOverViscous = viscous > 0 ? dt / viscous : 0.0; // qOld is 0 when viscous is
+    CellView c;
+    c.mat = &m.material;
+    c.gradScale = dt / (4.0 * h); // velocity sums -> strain increment
+    c.hgK = m.hourglassStiffness;
+    c.viscousRate = viscous / dt;
+    c.dtOverViscous = viscous > 0 ? dt / viscous : 0.0; // qOld is 0 when viscous is
+    c.v[0] = m.vx.data();
+    c.v[1] = m.vy.data();
+    c.v[2] = m.vz.data();
+    c.u[0] = m.ux.data();
+    c.u[1] = m.uy.data();
+    c.u[2] = m.uz.data();
+    c.sxx = m.sxx.data();
+    c.syy = m.syy.data();
+    c.szz = m.szz.data();
+    c.sxy = m.sxy.data();
+    c.syz = m.syz.data();
+    c.sxz = m.sxz.data();
+    c.epsP = m.plasticStrain.data();
+    c.crack = m.crackStrain.data();
+    for (int i = 0; i < 12; ++i) c.hg[i] = m.hourglass[i].data();
+    c.bulk = m.bulkStress.data();
+    c.strength = m.strength.data();
+    c.status = m.status.data();
     const RockMaterial& mat = m.material;
-    const uint32_t* cellNodes = m.topology.cellNodes.data();
-    const double *ux = m.ux.data(), *uy = m.uy.data(), *uz = m.uz.data();
-    const double *vx = m.vx.data(), *vy = m.vy.data(), *vz = m.vz.data();
-    double *sxx = m.sxx.data(), *syy = m.syy.data(), *szz = m.szz.data();
-    double *sxy = m.sxy.data(), *syz = m.syz.data(), *sxz = m.sxz.data();
-    double *epsP = m.plasticStrain.data(), *crack = m.crackStrain.data();
-    float* hg = m.hourglass.data();
-    float* bulk = m.bulkStress.data();
-    const float* strength = m.strength.data();
     uint8_t* status = m.status.data();
-    const size_t nc = m.numCells, nb = numBlocks(nc);
+    const CellRun* runs = m.topology.cellRuns.data();
+    const uint32_t* blockRuns = m.cellBlockRuns.data();
+    const size_t nb = m.cellBlockRuns.size() - 1;
     double* blockSum = m.cellBlockSums.data();
     const double erodeCrack = mat.erosionDamage * mat.crackStrainFull;
     const double erodePlastic = mat.erosionPlasticStrain;
+    constexpr size_t kChunk = 64; // cells of a run per pass (a multiple of the lane width)
 
 #pragma omp parallel for schedule(static)
     for (size_t b = 0; b < nb; ++b) {
-        const size_t end = std::min(nc, (b + 1) * kBlock);
-        double dissipated = 0, viscousWork = 0, erosions = 0, hgEnergy = 0, aheadWork = 0, returns = 0;
-        for (size_t e = b * kBlock; e < end; ++e) {
-            if (status[e] != static_cast<uint8_t>(CellStatus::Active)) continue;
-            const uint32_t* nd = cellNodes + hex::kNodes * e;
-            double L[3][3] = {}, H[3][4] = {};
-#pragma GCC unroll 8
-            for (int a = 0; a < hex::kNodes; ++a) {
-                const size_t n = nd[a];
-                const double X = hex::xi(a), Y = hex::eta(a), Z = hex::zeta(a);
-                const double v[3] = {vx[n], vy[n], vz[n]};
-                const double u[3] = {ux[n], uy[n], uz[n]};
-                for (int i = 0; i < 3; ++i) {
-                    L[i][0] += v[i] * X;
-                    L[i][1] += v[i] * Y;
-                    L[i][2] += v[i] * Z;
-                    H[i][0] += u[i] * hex::gamma(0, a);
-                    H[i][1] += u[i] * hex::gamma(1, a);
-                    H[i][2] += u[i] * hex::gamma(2, a);
-                    H[i][3] += u[i] * hex::gamma(3, a);
-                }
-            }
-            float* Q = hg + 12 * e;
-            // Hourglass energy 1/2 k H(n+1)^2, reported one step later as that of step n: with the
-            // whole-step kinetic energy of the node phase it is what leapfrog conserves.
-            for (int i = 0; i < 3; ++i)
-                for (int k = 0; k < 4; ++k) {
-                    hgEnergy += H[i][k] * H[i][k];
-                    Q[4 * i + k] = static_cast<float>(hgK * H[i][k]);
-                }
-
-            Sym6 de;
-            de.xx = gradScale * L[0][0];
-            de.yy = gradScale * L[1][1];
-            de.zz = gradScale * L[2][2];
-            de.xy = 0.5 * gradScale * (L[0][1] + L[1][0]);
-            de.yz = 0.5 * gradScale * (L[1][2] + L[2][1]);
-            de.xz = 0.5 * gradScale * (L[0][2] + L[2][0]);
-            const double trDe = de.xx + de.yy + de.zz;
-            const double q = viscous * trDe / dt;
-            // Work of the bulk viscous stress that acted in this step's node phase (set from the
-            // previous rate) over the mean of the previous and the current rates: the same
-            // quantity the node forces put into the kinetic energy.
-            const double qOld = bulk[e];
-            viscousWork += 0.5 * qOld * (qOld * dtOverViscous + trDe);
-            bulk[e] = static_cast<float>(q);
-
-            Sym6 s{sxx[e], syy[e], szz[e], sxy[e], syz[e], sxz[e]};
-            const Sym6 old = s;
-            const bool plastic = updateStress(mat, strength[e], de, s, epsP[e], crack[e]);
-            sxx[e] = s.xx;
-            syy[e] = s.yy;
-            szz[e] = s.zz;
-            sxy[e] = s.xy;
-            syz[e] = s.yz;
-            sxz[e] = s.xz;
-            // This step's stress work, not yet seen by the node forces: elastic energy plus
-            // dissipation at step n are those after this update minus this work.
-            const double work =
-                0.5 * ((old.xx + s.xx) * de.xx + (old.yy + s.yy) * de.yy + (old.zz + s.zz) * de.zz +
-                       2.0 * ((old.xy + s.xy) * de.xy + (old.yz + s.yz) * de.yz + (old.xz + s.xz) * de.xz));
-            aheadWork += work;
-            if (plastic) {
-                returns += 1;
-                // Dissipation = stress work - change of stored elastic energy (exact for the
-                // elastic part, so only computed when a return happened).
-                dissipated += work - (elasticEnergyDensity(mat, s) - elasticEnergyDensity(mat, old));
-                if (crack[e] >= erodeCrack || epsP[e] >= erodePlastic) {
-                    status[e] = 2; // erosion pending, handled in erosionPhase
-                    erosions += 1;
+        CellPassSums<lanes::VecD> laneSums;
+        CellPassSums<double> sums;
+        double dissipated = 0, erosions = 0, returnWork = 0, returns = 0;
+        for (size_t ri = blockRuns[b]; ri < blockRuns[b + 1]; ++ri) {
+            const CellRun& run = runs[ri];
+            const size_t nodeBase[4] = {run.nodeBase[0], run.nodeBase[1], run.nodeBase[2], run.nodeBase[3]};
+            for (size_t r0 = 0; r0 < run.length; r0 += kChunk) {
+                const size_t count = std::min<size_t>(kChunk, run.length - r0);
+                const size_t e0 = run.first + r0;
+                double de[6][kChunk];
+                uint8_t needsReturn[kChunk];
+                // Pass 1 in lanes of eight cells, then the rest one by one.
+                size_t t = 0;
+                for (; t + lanes::kWidth <= count; t += lanes::kWidth)
+                    cellPass(c, nodeBase, r0 + t, e0 + t, t, de, needsReturn, laneSums);
+                for (; t < count; ++t) cellPass(c, nodeBase, r0 + t, e0 + t, t, de, needsReturn, sums);
+                // Pass 2, one by one: the flagged cells through the full update with its returns.
+                for (t = 0; t < count; ++t) {
+                    if (!needsReturn[t]) continue;
+                    const size_t e = e0 + t;
+                    const Sym6 d{de[0][t], de[1][t], de[2][t], de[3][t], de[4][t], de[5][t]};
+                    const Sym6 old{c.sxx[e], c.syy[e], c.szz[e], c.sxy[e], c.syz[e], c.sxz[e]};
+                    Sym6 s = old;
+                    const bool plastic =
+                        updateStress(mat, double(c.strength[e]), d, s, c.epsP[e], c.crack[e]);
+                    c.sxx[e] = s.xx;
+                    c.syy[e] = s.yy;
+                    c.szz[e] = s.zz;
+                    c.sxy[e] = s.xy;
+                    c.syz[e] = s.yz;
+                    c.sxz[e] = s.xz;
+                    const double work = stressWork(old, s, d);
+                    returnWork += work;
+                    if (!plastic) continue;
+                    returns += 1;
+                    // Dissipation = stress work - change of stored elastic energy (exact for the
+                    // elastic part, so only computed when a return happened).
+                    dissipated += work - (elasticEnergyDensity(mat, s) - elasticEnergyDensity(mat, old));
+                    if (c.crack[e] >= erodeCrack || c.epsP[e] >= erodePlastic) {
+                        status[e] = 2; // erosion pending, handled in erosionPhase
+                        erosions += 1;
+                    }
                 }
             }
         }
-        double* sums = blockSum + kCellSums * b;
-        sums[0] = dissipated * volume;
-        sums[1] = viscousWork * volume;
-        sums[2] = erosions;
-        sums[3] = 0.5 * hgK * hgEnergy;
-        sums[4] = aheadWork * volume;
-        sums[5] = returns;
+        double* out = blockSum + kCellSums * b;
+        out[0] = dissipated * volume;
+        out[1] = (lanes::sum(laneSums.viscousWork) + sums.viscousWork) * volume;
+        out[2] = erosions;
+        out[3] = 0.5 * c.hgK * (lanes::sum(laneSums.hgEnergy) + sums.hgEnergy);
+        out[4] = (lanes::sum(laneSums.aheadWork) + sums.aheadWork + returnWork) * volume;
+        out[5] = returns;
     }
 }
 
 /// Returns the hourglass energy that left with the eroded cells.
 double erosionPhase(RockModel& m) {
     double removedHourglass = 0.0;
-    const size_t nb = numBlocks(m.numCells);
+    const size_t nb = m.cellBlockRuns.size() - 1;
     const double nodeShare = m.cellMass / 8.0;
     const double volume = std::pow(m.dynamics.voxel, 3);
+    const std::vector<CellRun>& runs = m.topology.cellRuns;
     for (size_t b = 0; b < nb; ++b) {
         if (m.cellBlockSums[kCellSums * b + 2] == 0.0) continue;
-        const size_t end = std::min(m.numCells, (b + 1) * kBlock);
-        for (size_t e = b * kBlock; e < end; ++e) {
+        const CellRun& last = runs[m.cellBlockRuns[b + 1] - 1];
+        const size_t end = last.first + last.length;
+        for (size_t e = runs[m.cellBlockRuns[b]].first; e < end; ++e) {
             if (m.status[e] != 2) continue;
             const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
             double hgEnergy = 0.0;
-            for (int i = 0; i < 12; ++i)
-                hgEnergy += 0.5 * double(m.hourglass[12 * e + i]) * m.hourglass[12 * e + i];
+            for (int i = 0; i < 12; ++i) hgEnergy += 0.5 * double(m.hourglass[i][e]) * m.hourglass[i][e];
             const double cellHourglass = m.hourglassStiffness > 0 ? hgEnergy / m.hourglassStiffness : 0.0;
             m.energy.eroded += elasticEnergyDensity(m.material, s) * volume + cellHourglass;
             removedHourglass += cellHourglass; // it left with the cell
             m.sxx[e] = m.syy[e] = m.szz[e] = m.sxy[e] = m.syz[e] = m.sxz[e] = 0.0;
-            for (int i = 0; i < 12; ++i) m.hourglass[12 * e + i] = 0.0f;
+            for (PaddedArray<float>& q : m.hourglass) q[e] = 0.0f;
             m.bulkStress[e] = 0.0f;
             m.status[e] = static_cast<uint8_t>(CellStatus::Eroded);
             ++m.erodedCells;
@@ -485,7 +719,7 @@ void rockStep(RockModel& m) {
 
     double kinetic = 0, dissipated = 0, viscous = 0, hourglass = 0, ahead = 0;
     for (double s : m.nodeBlockSums) kinetic += s;
-    const size_t nb = numBlocks(m.numCells);
+    const size_t nb = m.cellBlockRuns.size() - 1;
     for (size_t b = 0; b < nb; ++b) {
         const double* sums = m.cellBlockSums.data() + kCellSums * b;
         dissipated += sums[0];
@@ -583,10 +817,16 @@ size_t rockMemoryBytes(const RockModel& m) {
     size_t bytes = m.ux.bytes() + m.uy.bytes() + m.uz.bytes() + m.vx.bytes() + m.vy.bytes() + m.vz.bytes() +
                    m.nodeCellCount.bytes();
     bytes += m.sxx.bytes() + m.syy.bytes() + m.szz.bytes() + m.sxy.bytes() + m.syz.bytes() + m.sxz.bytes();
-    bytes += m.plasticStrain.bytes() + m.crackStrain.bytes() + m.hourglass.bytes() + m.bulkStress.bytes() +
-             m.strength.bytes() + m.status.bytes();
+    bytes += m.plasticStrain.bytes() + m.crackStrain.bytes() + m.bulkStress.bytes() + m.strength.bytes() +
+             m.status.bytes();
+    for (const PaddedArray<float>& q : m.hourglass) bytes += q.bytes();
     bytes += m.topology.cellIjk.capacity() * sizeof(Ijk) + m.topology.nodeIjk.capacity() * sizeof(Ijk);
-    bytes += (m.topology.cellNodes.capacity() + m.topology.nodeCells.capacity()) * sizeof(uint32_t);
+    bytes +=
+        (m.topology.cellNodes.capacity() + m.topology.nodeCells.capacity() +
+         m.topology.looseNodes.capacity() + m.cellBlockRuns.capacity() + m.nodeBlockSegments.capacity()) *
+        sizeof(uint32_t);
+    bytes += m.topology.cellRuns.capacity() * sizeof(CellRun) +
+             m.topology.nodeSegments.capacity() * sizeof(NodeSegment);
     bytes += (m.cellBlockSums.capacity() + m.nodeBlockSums.capacity()) * sizeof(double);
     bytes += m.index->memoryBytes();
     return bytes;

@@ -100,11 +100,12 @@ struct RockModel {
     PaddedArray<uint8_t> nodeCellCount; ///< live cells around the node (0: removed)
     double invMassByCount[9] = {};      ///< 1 / nodal mass for a node with c live cells
 
-    // Cell state (size numCells + 1: the last cell is a zero dummy for the gather).
+    // Cell state (size numCells + topology.numPadCells: zero cells after the last, which the node
+    // gather reads for missing neighbours).
     PaddedArray<double> sxx, syy, szz, sxy, syz, sxz; ///< Cauchy stress, Pa
     PaddedArray<double> plasticStrain;                ///< equivalent plastic strain, -
     PaddedArray<double> crackStrain;                  ///< Rankine crack strain, -
-    PaddedArray<float> hourglass;                     ///< 12 per cell: k q_ik at [12 e + 4 i + k], N
+    PaddedArray<float> hourglass[12];                 ///< k q_ik at [4 i + k][e], N
     PaddedArray<float> bulkStress;                    ///< bulk viscous stress, Pa
     PaddedArray<float> strength;                      ///< strength factor of the cell, -
     PaddedArray<uint8_t> status;                      ///< CellStatus
@@ -123,7 +124,10 @@ struct RockModel {
     double hourglassEnergyAhead = 0; ///< of the newest displacements, reported after the next step, J
     double aheadWork = 0;            ///< stress work of the last half step not yet seen by the nodes, J
 
-    // Fixed-block partial sums (thread-count independent reductions).
+    // Work blocks of about the same size (cell runs, node segments, loose nodes) and their partial
+    // sums: reductions add the blocks in order, so they do not depend on the number of threads.
+    std::vector<uint32_t> cellBlockRuns;     ///< block b: runs [b], [b + 1]
+    std::vector<uint32_t> nodeBlockSegments; ///< block b: segments [b], [b + 1]
     std::vector<double> cellBlockSums, nodeBlockSums;
 };
 

@@ -2,6 +2,7 @@
 
 #include "rock/Hex.h"
 
+#include <algorithm>
 #include <openvdb/openvdb.h>
 #include <stdexcept>
 
@@ -15,6 +16,87 @@ struct VoxelIndex::Impl {
 namespace {
 openvdb::Coord toCoord(const Ijk& c) {
     return openvdb::Coord(c.i, c.j, c.k);
+}
+
+bool columnOrder(const Ijk& a, const Ijk& b) {
+    if (a.i != b.i) return a.i < b.i;
+    if (a.j != b.j) return a.j < b.j;
+    return a.k < b.k;
+}
+
+/// Lists the grid's active voxels in (i, j, k) order into `ijk` and stores each one's rank as its
+/// value.
+void numberInColumnOrder(openvdb::Int32Grid& grid, std::vector<Ijk>& ijk) {
+    ijk.clear();
+    ijk.reserve(grid.activeVoxelCount());
+    for (auto it = grid.tree().cbeginValueOn(); it; ++it) {
+        const openvdb::Coord c = it.getCoord();
+        ijk.push_back({c.x(), c.y(), c.z()});
+    }
+    std::sort(ijk.begin(), ijk.end(), columnOrder);
+    auto acc = grid.getAccessor();
+    for (size_t n = 0; n < ijk.size(); ++n) acc.setValueOnly(toCoord(ijk[n]), static_cast<int32_t>(n));
+}
+
+/// Vertical runs of cells, each with the nodes of its four vertical edges.
+void buildCellRuns(RockTopology& topo) {
+    const size_t nc = topo.cellIjk.size();
+    topo.cellRuns.clear();
+    for (size_t e = 0; e < nc;) {
+        const Ijk& c = topo.cellIjk[e];
+        size_t end = e + 1;
+        while (end < nc && topo.cellIjk[end].i == c.i && topo.cellIjk[end].j == c.j &&
+               topo.cellIjk[end].k == c.k + int32_t(end - e))
+            ++end;
+        CellRun run;
+        run.first = static_cast<uint32_t>(e);
+        run.length = static_cast<uint32_t>(end - e);
+        for (int col = 0; col < 4; ++col) run.nodeBase[col] = topo.cellNodes[hex::kNodes * e + col];
+        topo.cellRuns.push_back(run);
+        e = end;
+    }
+}
+
+/// Segments of nodes whose cell columns are each full or empty around them, and the loose rest.
+void buildNodeSegments(RockTopology& topo) {
+    const size_t nn = topo.nodeIjk.size(), nc = topo.cellIjk.size();
+    const auto cell = [&](size_t n, int slot) { return topo.nodeCells[hex::kNodes * n + slot]; };
+    const auto regular = [&](size_t n) {
+        for (int col = 0; col < 4; ++col)
+            if ((cell(n, col) == nc) != (cell(n, col + 4) == nc)) return false;
+        return true;
+    };
+    topo.nodeSegments.clear();
+    topo.looseNodes.clear();
+    size_t longest = 0;
+    for (size_t n = 0; n < nn;) {
+        if (!regular(n)) {
+            topo.looseNodes.push_back(static_cast<uint32_t>(n));
+            ++n;
+            continue;
+        }
+        const Ijk& p = topo.nodeIjk[n];
+        size_t end = n + 1;
+        const auto sameColumns = [&](size_t m) {
+            for (int col = 0; col < 4; ++col)
+                if ((cell(m, col) == nc) != (cell(n, col) == nc)) return false;
+            return true;
+        };
+        while (end < nn && topo.nodeIjk[end].i == p.i && topo.nodeIjk[end].j == p.j &&
+               topo.nodeIjk[end].k == p.k + int32_t(end - n) && regular(end) && sameColumns(end))
+            ++end;
+        NodeSegment seg;
+        seg.first = static_cast<uint32_t>(n);
+        seg.length = static_cast<uint32_t>(end - n);
+        for (int col = 0; col < 4; ++col)
+            seg.cellBase[col] = cell(n, col) == nc ? uint32_t(nc + 1) : cell(n, col);
+        topo.nodeSegments.push_back(seg);
+        longest = std::max(longest, end - n);
+        n = end;
+    }
+    // The dummy cell, then the zero cells a segment reads for an empty column (its cells below
+    // and above: length + 1 of them).
+    topo.numPadCells = 1 + longest + 1;
 }
 } // namespace
 
@@ -38,24 +120,10 @@ VoxelIndex::VoxelIndex(const std::vector<Ijk>& cells, RockTopology& topo) : mImp
         numNodes >= static_cast<openvdb::Index64>(kNoIndex))
         throw std::length_error("rock: too many cells for 32-bit indices");
 
-    // Number cells and nodes in the grids' own (leaf-by-leaf) order: neighbours in space are
-    // then mostly neighbours in memory.
-    topo.cellIjk.clear();
-    topo.cellIjk.reserve(numCells);
-    int32_t next = 0;
-    for (auto it = mImpl->cells->tree().beginValueOn(); it; ++it) {
-        it.setValue(next++);
-        const openvdb::Coord c = it.getCoord();
-        topo.cellIjk.push_back({c.x(), c.y(), c.z()});
-    }
-    topo.nodeIjk.clear();
-    topo.nodeIjk.reserve(numNodes);
-    next = 0;
-    for (auto it = mImpl->nodes->tree().beginValueOn(); it; ++it) {
-        it.setValue(next++);
-        const openvdb::Coord c = it.getCoord();
-        topo.nodeIjk.push_back({c.x(), c.y(), c.z()});
-    }
+    // Number cells and nodes in (i, j, k) order: the columns the solver runs along are then
+    // consecutive, and the neighbouring columns near in memory.
+    numberInColumnOrder(*mImpl->cells, topo.cellIjk);
+    numberInColumnOrder(*mImpl->nodes, topo.nodeIjk);
 
     const size_t nc = topo.cellIjk.size(), nn = topo.nodeIjk.size();
     topo.cellNodes.assign(nc * hex::kNodes, 0);
@@ -78,6 +146,8 @@ VoxelIndex::VoxelIndex(const std::vector<Ijk>& cells, RockTopology& topo) : mImp
             if (cellAcc.probeValue(c, e)) topo.nodeCells[n * hex::kNodes + s] = static_cast<uint32_t>(e);
         }
     }
+    buildCellRuns(topo);
+    buildNodeSegments(topo);
 }
 
 VoxelIndex::~VoxelIndex() = default;

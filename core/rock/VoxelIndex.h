@@ -25,14 +25,40 @@ constexpr uint32_t kNoIndex = 0xffffffffu;
 /// Every cell of the box lo <= (i, j, k) < hi, k fastest.
 std::vector<Ijk> boxCells(const Ijk& lo, const Ijk& hi);
 
-/// Flat topology built from a set of cells.
+/// Cells (i, j, k0 .. k0 + length - 1) at the consecutive indices first .. first + length - 1, and
+/// the nodes on their four vertical edges: edge c = dx + 2 dy holds node (i + dx, j + dy, k0 + r) at
+/// index nodeBase[c] + r for r = 0 .. length.
+struct CellRun {
+    uint32_t first = 0, length = 0;
+    uint32_t nodeBase[4] = {};
+};
+
+/// Nodes (i, j, k0 .. k0 + length - 1) at the consecutive indices first .. first + length - 1 whose
+/// four cell columns c = sx + 2 sy (cells at i - 1 + sx, j - 1 + sy) either hold both the cell below
+/// and the cell above every node or neither: node r's cell below is cellBase[c] + r and its cell
+/// above cellBase[c] + r + 1. A column without cells has cellBase = the first zero pad cell
+/// (RockTopology::numPadCells).
+struct NodeSegment {
+    uint32_t first = 0, length = 0;
+    uint32_t cellBase[4] = {};
+};
+
+/// Flat topology built from a set of cells. Cells and nodes are numbered in (i, j, k) order, k
+/// fastest, so a vertical column of cells or nodes sits at consecutive indices: the solver's loops
+/// run along such columns with unit-stride loads.
 struct RockTopology {
-    std::vector<Ijk> cellIjk;        ///< per cell, in OpenVDB order (leaf by leaf)
-    std::vector<Ijk> nodeIjk;        ///< per node, in OpenVDB order
+    std::vector<Ijk> cellIjk;        ///< per cell
+    std::vector<Ijk> nodeIjk;        ///< per node
     std::vector<uint32_t> cellNodes; ///< 8 per cell, local node a = ix + 2 iy + 4 iz
     /// 8 per node: slot s = sx + 2 sy + 4 sz holds the cell at node + (sx - 1, sy - 1, sz - 1),
     /// in which this node is local node 7 - s; numCells marks "no cell" (a zero dummy cell).
     std::vector<uint32_t> nodeCells;
+    std::vector<CellRun> cellRuns;         ///< every cell once, in index order
+    std::vector<NodeSegment> nodeSegments; ///< the nodes with a regular neighbourhood, in index order
+    std::vector<uint32_t> looseNodes;      ///< the other nodes (at the ends of cell columns)
+    /// Cell arrays carry this many zero cells after the last one (the first is the dummy of
+    /// nodeCells): enough for the longest node segment to read a missing column as zeros.
+    size_t numPadCells = 1;
 };
 
 class VoxelIndex {

@@ -1,0 +1,127 @@
+#pragma once
+// Eight-lane vectors for the element loops, as GCC/Clang vector extensions.
+//
+// The kernels are templates over a "lane type": `double` (one cell or node) or `VecD` (eight
+// consecutive ones). The same source then serves the vector body and the scalar remainder of a
+// loop, and the vector code does not depend on the auto-vectoriser. With AVX-512 a VecD is one
+// register; without, the compiler splits it. Comparisons give masks (`Mask<T>`), selects are
+// `mask ? a : b`, and `&` combines masks, for both lane types.
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace jetpick::lanes {
+
+constexpr int kWidth = 8;
+typedef double VecD __attribute__((vector_size(8 * sizeof(double))));
+typedef float VecF __attribute__((vector_size(8 * sizeof(float))));
+typedef int64_t VecM __attribute__((vector_size(8 * sizeof(int64_t))));
+
+/// The mask type of a lane type: what its comparisons give.
+template <class T>
+struct MaskOfT {
+    using type = bool;
+};
+template <>
+struct MaskOfT<VecD> {
+    using type = VecM;
+};
+template <class T>
+using MaskOf = typename MaskOfT<T>::type;
+
+/// a and not b, lane-wise.
+[[gnu::always_inline]] inline bool andNot(bool a, bool b) {
+    return a && !b;
+}
+[[gnu::always_inline]] inline VecM andNot(VecM a, VecM b) {
+    return a & ~b;
+}
+
+/// The float type that goes with a lane type.
+template <class T>
+struct FloatOf {
+    using type = float;
+};
+template <>
+struct FloatOf<VecD> {
+    using type = VecF;
+};
+
+/// Loads and stores of one lane type at p (unaligned).
+template <class T>
+[[gnu::always_inline]] inline T load(const double* p) {
+    if constexpr (sizeof(T) == sizeof(double)) {
+        return *p;
+    } else {
+        T v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    }
+}
+template <class T>
+[[gnu::always_inline]] inline typename FloatOf<T>::type loadFloat(const float* p) {
+    if constexpr (sizeof(T) == sizeof(double)) {
+        return *p;
+    } else {
+        VecF v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    }
+}
+[[gnu::always_inline]] inline void store(double* p, double v) {
+    *p = v;
+}
+[[gnu::always_inline]] inline void store(double* p, VecD v) {
+    std::memcpy(p, &v, sizeof v);
+}
+[[gnu::always_inline]] inline void store(float* p, float v) {
+    *p = v;
+}
+[[gnu::always_inline]] inline void store(float* p, VecF v) {
+    std::memcpy(p, &v, sizeof v);
+}
+
+/// Conversions between the float and double lanes.
+[[gnu::always_inline]] inline double toDouble(float v) {
+    return double(v);
+}
+[[gnu::always_inline]] inline VecD toDouble(VecF v) {
+    return __builtin_convertvector(v, VecD);
+}
+[[gnu::always_inline]] inline float toFloat(double v) {
+    return static_cast<float>(v);
+}
+[[gnu::always_inline]] inline VecF toFloat(VecD v) {
+    return __builtin_convertvector(v, VecF);
+}
+
+/// Lane-wise minimum, maximum and square root.
+template <class T>
+[[gnu::always_inline]] inline T vmin(T a, T b) {
+    return a < b ? a : b;
+}
+template <class T>
+[[gnu::always_inline]] inline T vmax(T a, T b) {
+    return a > b ? a : b;
+}
+[[gnu::always_inline]] inline double vsqrt(double x) {
+    return std::sqrt(x);
+}
+[[gnu::always_inline]] inline VecD vsqrt(VecD x) {
+    VecD r;
+    for (int l = 0; l < kWidth; ++l) r[l] = std::sqrt(x[l]);
+    return r;
+}
+
+/// Sum of the lanes, in lane order.
+[[gnu::always_inline]] inline double sum(double v) {
+    return v;
+}
+[[gnu::always_inline]] inline double sum(VecD v) {
+    double s = 0;
+    for (int l = 0; l < kWidth; ++l) s += v[l];
+    return s;
+}
+
+} // namespace jetpick::lanes
