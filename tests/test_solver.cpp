@@ -224,8 +224,17 @@ TEST_CASE("column runs and node segments cover the topology exactly", "[solver][
     CHECK(next == m->numCells);
     // Every node once, in a segment or loose; a segment's column bases match the node's cells.
     std::vector<int> seen(m->numNodes, 0);
-    size_t padReads = 0;
-    for (const NodeSegment& seg : t.nodeSegments)
+    size_t padReads = 0, indexed = 0;
+    next = 0;
+    for (const NodeSegment& seg : t.nodeSegments) {
+        CHECK(seg.first == next);
+        next += seg.length;
+        if (seg.indexed) {
+            CHECK(seg.length == 1);
+            ++seen[seg.first];
+            ++indexed;
+            continue;
+        }
         for (uint32_t r = 0; r < seg.length; ++r) {
             const size_t n = seg.first + r;
             ++seen[n];
@@ -242,9 +251,10 @@ TEST_CASE("column runs and node segments cover the topology exactly", "[solver][
                 }
             }
         }
-    for (uint32_t n : t.looseNodes) ++seen[n];
+    }
+    CHECK(next == m->numNodes);
     for (int s : seen) CHECK(s == 1);
-    CHECK(!t.looseNodes.empty());
+    CHECK(indexed > 0);
     CHECK(padReads > 0);
 }
 

@@ -220,14 +220,18 @@ inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, doubl
     Eigen::Vector3d d = Eigen::Vector3d::Zero();
     double target = limit, slope = hSoft;
     for (int pass = 0; pass < 6; ++pass) {
-        Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
-        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-        for (int i = 0; i < 3; ++i) {
-            if (!active[i]) continue;
-            for (int j = 0; j < 3; ++j) A(i, j) = active[j] ? (i == j ? c11 : lam) + slope : 0.0;
-            rhs(i) = sig(i) - target;
-        }
-        d = A.partialPivLu().solve(rhs);
+        // On the active set the matrix is 2G I + (lambda + h) 1 1^T: its inverse is closed form
+        // (Sherman-Morrison), d = (r - (lambda + h) sum(r) / (2G + n (lambda + h)) 1) / 2G.
+        const double alpha = c11 - lam, coupling = lam + slope;
+        double rhsSum = 0;
+        int numActive = 0;
+        for (int i = 0; i < 3; ++i)
+            if (active[i]) {
+                rhsSum += sig(i) - target;
+                ++numActive;
+            }
+        const double shift = coupling * rhsSum / (alpha + numActive * coupling);
+        for (int i = 0; i < 3; ++i) d(i) = active[i] ? (sig(i) - target - shift) / alpha : 0.0;
         bool changed = false;
         for (int i = 0; i < 3; ++i)
             if (active[i] && d(i) < 0.0) {

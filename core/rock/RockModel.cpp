@@ -274,7 +274,7 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
     makeBlocks(m->topology.cellRuns, m->cellBlockRuns);
     makeBlocks(m->topology.nodeSegments, m->nodeBlockSegments);
     m->cellBlockSums.assign(kCellSums * (m->cellBlockRuns.size() - 1), 0.0);
-    m->nodeBlockSums.assign(m->nodeBlockSegments.size() - 1 + numBlocks(m->topology.looseNodes.size()), 0.0);
+    m->nodeBlockSums.assign(m->nodeBlockSegments.size() - 1, 0.0);
     return m;
 }
 
@@ -351,10 +351,7 @@ void nodePhase(RockModel& m) {
     const double nodeShare = m.cellMass / 8.0;
     const NodeSegment* segments = m.topology.nodeSegments.data();
     const uint32_t* segmentBlocks = m.nodeBlockSegments.data();
-    const size_t segmentBlockCount = m.nodeBlockSegments.size() - 1;
-    const uint32_t* loose = m.topology.looseNodes.data();
-    const size_t numLoose = m.topology.looseNodes.size();
-    const size_t nb = segmentBlockCount + numBlocks(numLoose);
+    const size_t nb = m.nodeBlockSegments.size() - 1;
     double* blockSum = m.nodeBlockSums.data();
 
 #pragma omp parallel for schedule(static)
@@ -364,22 +361,21 @@ void nodePhase(RockModel& m) {
         // finiteness probe.
         lanes::VecD kineticLanes{};
         double kinetic2 = 0;
-        if (b < segmentBlockCount) {
-            for (size_t si = segmentBlocks[b]; si < segmentBlocks[b + 1]; ++si) {
-                const NodeSegment& seg = segments[si];
-                const size_t base[4] = {seg.cellBase[0], seg.cellBase[1], seg.cellBase[2], seg.cellBase[3]};
-                size_t r = 0;
-                for (; r + lanes::kWidth <= seg.length; r += lanes::kWidth)
-                    kineticLanes += segmentNodes<lanes::VecD>(g, advance, base, seg.first, r);
-                for (; r < seg.length; ++r) kinetic2 += segmentNodes<double>(g, advance, base, seg.first, r);
-            }
-        } else {
-            const size_t lb = b - segmentBlockCount, end = std::min(numLoose, (lb + 1) * kBlock);
-            for (size_t i = lb * kBlock; i < end; ++i) {
+        // Segments in node order, so that the indexed nodes at the ends of the columns find
+        // their cells still in cache.
+        for (size_t si = segmentBlocks[b]; si < segmentBlocks[b + 1]; ++si) {
+            const NodeSegment& seg = segments[si];
+            if (seg.indexed) {
                 double fx, fy, fz;
-                gatherNode(g, loose[i], fx, fy, fz);
-                kinetic2 += advance(loose[i], fx, fy, fz);
+                gatherNode(g, seg.first, fx, fy, fz);
+                kinetic2 += advance(seg.first, fx, fy, fz);
+                continue;
             }
+            const size_t base[4] = {seg.cellBase[0], seg.cellBase[1], seg.cellBase[2], seg.cellBase[3]};
+            size_t r = 0;
+            for (; r + lanes::kWidth <= seg.length; r += lanes::kWidth)
+                kineticLanes += segmentNodes<lanes::VecD>(g, advance, base, seg.first, r);
+            for (; r < seg.length; ++r) kinetic2 += segmentNodes<double>(g, advance, base, seg.first, r);
         }
         blockSum[b] = 0.5 * nodeShare * (lanes::sum(kineticLanes) + kinetic2);
     }
@@ -821,10 +817,9 @@ size_t rockMemoryBytes(const RockModel& m) {
              m.status.bytes();
     for (const PaddedArray<float>& q : m.hourglass) bytes += q.bytes();
     bytes += m.topology.cellIjk.capacity() * sizeof(Ijk) + m.topology.nodeIjk.capacity() * sizeof(Ijk);
-    bytes +=
-        (m.topology.cellNodes.capacity() + m.topology.nodeCells.capacity() +
-         m.topology.looseNodes.capacity() + m.cellBlockRuns.capacity() + m.nodeBlockSegments.capacity()) *
-        sizeof(uint32_t);
+    bytes += (m.topology.cellNodes.capacity() + m.topology.nodeCells.capacity() + m.cellBlockRuns.capacity() +
+              m.nodeBlockSegments.capacity()) *
+             sizeof(uint32_t);
     bytes += m.topology.cellRuns.capacity() * sizeof(CellRun) +
              m.topology.nodeSegments.capacity() * sizeof(NodeSegment);
     bytes += (m.cellBlockSums.capacity() + m.nodeBlockSums.capacity()) * sizeof(double);

@@ -57,7 +57,7 @@ void buildCellRuns(RockTopology& topo) {
     }
 }
 
-/// Segments of nodes whose cell columns are each full or empty around them, and the loose rest.
+/// Segments of nodes whose cell columns are each full or empty around them, and the indexed rest.
 void buildNodeSegments(RockTopology& topo) {
     const size_t nn = topo.nodeIjk.size(), nc = topo.cellIjk.size();
     const auto cell = [&](size_t n, int slot) { return topo.nodeCells[hex::kNodes * n + slot]; };
@@ -67,11 +67,14 @@ void buildNodeSegments(RockTopology& topo) {
         return true;
     };
     topo.nodeSegments.clear();
-    topo.looseNodes.clear();
     size_t longest = 0;
     for (size_t n = 0; n < nn;) {
         if (!regular(n)) {
-            topo.looseNodes.push_back(static_cast<uint32_t>(n));
+            NodeSegment loose;
+            loose.first = static_cast<uint32_t>(n);
+            loose.length = 1;
+            loose.indexed = true;
+            topo.nodeSegments.push_back(loose);
             ++n;
             continue;
         }

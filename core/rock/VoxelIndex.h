@@ -37,10 +37,12 @@ struct CellRun {
 /// four cell columns c = sx + 2 sy (cells at i - 1 + sx, j - 1 + sy) either hold both the cell below
 /// and the cell above every node or neither: node r's cell below is cellBase[c] + r and its cell
 /// above cellBase[c] + r + 1. A column without cells has cellBase = the first zero pad cell
-/// (RockTopology::numPadCells).
+/// (RockTopology::numPadCells). A node at the end of a column (a cell below but none above, or the
+/// reverse) is a segment of its own with `indexed` set: its cells come from nodeCells.
 struct NodeSegment {
     uint32_t first = 0, length = 0;
     uint32_t cellBase[4] = {};
+    bool indexed = false;
 };
 
 /// Flat topology built from a set of cells. Cells and nodes are numbered in (i, j, k) order, k
@@ -54,8 +56,7 @@ struct RockTopology {
     /// in which this node is local node 7 - s; numCells marks "no cell" (a zero dummy cell).
     std::vector<uint32_t> nodeCells;
     std::vector<CellRun> cellRuns;         ///< every cell once, in index order
-    std::vector<NodeSegment> nodeSegments; ///< the nodes with a regular neighbourhood, in index order
-    std::vector<uint32_t> looseNodes;      ///< the other nodes (at the ends of cell columns)
+    std::vector<NodeSegment> nodeSegments; ///< every node once, in index order
     /// Cell arrays carry this many zero cells after the last one (the first is the dummy of
     /// nodeCells): enough for the longest node segment to read a missing column as zeros.
     size_t numPadCells = 1;
