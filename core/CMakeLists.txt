@@ -1,5 +1,6 @@
 # Physics library: no main, no argv, no files, no printing.
 add_library(jetpick_core
+  pick/PickGeometry.cpp
   rock/Band.cpp
   rock/RockModel.cpp
   rock/VoxelIndex.cpp

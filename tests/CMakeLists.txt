@@ -5,6 +5,7 @@ add_executable(jetpick_tests
   test_hex.cpp
   test_io.cpp
   test_material.cpp
+  test_pick.cpp
   test_scene.cpp
   test_solver.cpp
   test_verify.cpp

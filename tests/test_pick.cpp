@@ -1,0 +1,145 @@
+// The pick's analytic surface: hand-computed points, seams, the axis, and a brute-force oracle.
+#include "pick/PickGeometry.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace jetpick;
+
+namespace {
+constexpr double mm = 1e-3;
+const double kAlpha = 40.0 * M_PI / 180.0, kBeta = 25.0 * M_PI / 180.0;
+
+PickGeometry defaultPick() {
+    return PickGeometry(PickShape{}); // R 1 mm, 40 deg, carbide 18 mm, body 25 deg / 40 mm, attack 45 deg
+}
+
+double profile(const PickGeometry& g, double t, double rho) {
+    double nt, nr;
+    return g.profileDistance(t, rho, nt, nr);
+}
+} // namespace
+
+TEST_CASE("pick profile vertices follow from the shape", "[pick]") {
+    const PickGeometry g = defaultPick();
+    const auto& v = g.profile();
+    CHECK(v[0].t == Approx(-1 * mm * std::sin(kAlpha)));
+    CHECK(v[0].rho == Approx(1 * mm * std::cos(kAlpha)));
+    CHECK(v[1].rho == Approx(9 * mm));
+    CHECK(v[1].t == Approx(v[0].t + (9 * mm - v[0].rho) / std::tan(kAlpha)));
+    CHECK(v[2].rho == Approx(20 * mm));
+    CHECK(v[2].t == Approx(v[1].t + 11 * mm / std::tan(kBeta)));
+}
+
+TEST_CASE("pick signed distance at hand-computed points", "[pick]") {
+    const PickGeometry g = defaultPick();
+    const auto& v = g.profile();
+    const double R = 1 * mm;
+    double nt, nr;
+    SECTION("on the axis") {
+        // In front of the tip.
+        CHECK(g.profileDistance(-R - 0.5 * mm, 0, nt, nr) == Approx(0.5 * mm));
+        CHECK(nt == Approx(-1.0));
+        CHECK(nr == Approx(0.0).margin(1e-12));
+        // The nose centre: the sphere and the tangent cone are both R away.
+        CHECK(profile(g, 0, 0) == Approx(-R));
+        // Deep inside: the distance to the cone generator, 5 sin(alpha) + R for t = 5 mm.
+        CHECK(profile(g, 5 * mm, 0) == Approx(-(5 * mm * std::sin(kAlpha) + R)));
+        // Behind the back face.
+        CHECK(profile(g, v[3].t + 2 * mm, 0) == Approx(2 * mm));
+    }
+    SECTION("nose-cone seam (tangent: smooth)") {
+        const double n0t = -std::sin(kAlpha), n0r = std::cos(kAlpha);
+        CHECK(g.profileDistance(v[0].t + 0.3 * mm * n0t, v[0].rho + 0.3 * mm * n0r, nt, nr) ==
+              Approx(0.3 * mm));
+        CHECK(nt == Approx(n0t));
+        CHECK(nr == Approx(n0r));
+        CHECK(profile(g, v[0].t - 0.2 * mm * n0t, v[0].rho - 0.2 * mm * n0r) == Approx(-0.2 * mm));
+    }
+    SECTION("cone-body seam (a convex corner of 15 degrees)") {
+        const double n1t = -std::sin(kAlpha), n1r = std::cos(kAlpha);
+        const double n2t = -std::sin(kBeta), n2r = std::cos(kBeta);
+        const double bt = n1t + n2t, br = n1r + n2r, bl = std::hypot(bt, br);
+        // Outside along the bisector: the corner itself is nearest.
+        CHECK(g.profileDistance(v[1].t + 0.5 * mm * bt / bl, v[1].rho + 0.5 * mm * br / bl, nt, nr) ==
+              Approx(0.5 * mm));
+        CHECK(nt == Approx(bt / bl));
+        // Inside along the bisector: both faces at 0.3 cos(7.5 deg).
+        CHECK(profile(g, v[1].t - 0.3 * mm * bt / bl, v[1].rho - 0.3 * mm * br / bl) ==
+              Approx(-0.3 * mm * std::cos(7.5 * M_PI / 180.0)));
+        // Outside the carbide face just before the seam.
+        CHECK(profile(g, v[1].t - 1 * mm * std::cos(kAlpha) + 0.2 * mm * n1t,
+                      v[1].rho - 1 * mm * std::sin(kAlpha) + 0.2 * mm * n1r) == Approx(0.2 * mm));
+    }
+    SECTION("world frame: the tip is the lowest point, the nose leads") {
+        const Vec3 tip = {0.01, -0.002, -0.01};
+        Vec3 n;
+        CHECK(g.signedDistance({tip[0], tip[1], tip[2] - 0.5 * mm}, tip, n) == Approx(0.5 * mm));
+        CHECK(n[2] == Approx(-1.0));
+        CHECK(g.signedDistance({tip[0] + R + 0.4 * mm, tip[1], tip[2] + R}, tip, n) == Approx(0.4 * mm));
+        CHECK(n[0] == Approx(1.0));
+        CHECK(g.signedDistance({tip[0], tip[1], tip[2] + R}, tip, n) == Approx(-R));
+        // The axis points up and back at the attack angle.
+        CHECK(g.axis()[0] == Approx(-std::cos(M_PI / 4)));
+        CHECK(g.axis()[2] == Approx(std::sin(M_PI / 4)));
+    }
+}
+
+TEST_CASE("pick signed distance against a brute-force sampled boundary", "[pick]") {
+    const PickGeometry g = defaultPick();
+    const auto& v = g.profile();
+    const double R = 1 * mm;
+    // The boundary sampled every 2 micrometres.
+    std::vector<std::pair<double, double>> pts;
+    const double phi0 = std::atan2(v[0].rho, v[0].t);
+    for (double phi = phi0; phi <= M_PI; phi += 2e-3) pts.emplace_back(R * std::cos(phi), R * std::sin(phi));
+    for (int k = 0; k < 4; ++k) {
+        const double len = std::hypot(v[k + 1].t - v[k].t, v[k + 1].rho - v[k].rho);
+        const int n = std::max(1, int(len / 2e-6));
+        for (int s = 0; s <= n; ++s)
+            pts.emplace_back(v[k].t + (v[k + 1].t - v[k].t) * s / n,
+                             v[k].rho + (v[k + 1].rho - v[k].rho) * s / n);
+    }
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> ut(-5 * mm, v[3].t + 5 * mm), ur(0.0, 25 * mm);
+    for (int i = 0; i < 300; ++i) {
+        const double t = ut(rng), rho = ur(rng);
+        double best = 1e9;
+        for (const auto& [qt, qr] : pts) best = std::min(best, std::hypot(t - qt, rho - qr));
+        double nt, nr;
+        const double d = g.profileDistance(t, rho, nt, nr);
+        CHECK(std::abs(d) == Approx(best).margin(2e-6));
+        // The normal is the distance gradient: stepping along it changes the distance by the step.
+        const double eps = 1e-7;
+        if (std::abs(d) > 1e-5)
+            CHECK(profile(g, t + eps * nt, rho + eps * nr) - d == Approx(eps).epsilon(1e-3));
+    }
+}
+
+TEST_CASE("pick box below a height contains the clipped surface", "[pick]") {
+    const PickGeometry g = defaultPick();
+    Vec3 lo, hi;
+    const double zMax = 10 * mm;
+    g.boxBelow(zMax, 0.0, lo, hi);
+    // The nose and the clearance side are inside; the box does not reach far above zMax.
+    CHECK(lo[2] <= 0.0);
+    CHECK(hi[2] <= zMax + 1e-12);
+    CHECK(lo[0] <= -1e-3);
+    CHECK(hi[0] >= 1 * mm);
+    // Every surface point below zMax lies in the box (random points projected onto the surface).
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(-0.04, 0.04);
+    const Vec3 tip = {0, 0, 0};
+    for (int i = 0; i < 2000; ++i) {
+        Vec3 p = {u(rng), u(rng), u(rng)}, n;
+        const double d = g.signedDistance(p, tip, n);
+        for (int k = 0; k < 3; ++k) p[k] -= d * n[k];
+        if (p[2] > zMax) continue;
+        for (int k = 0; k < 3; ++k) {
+            CHECK(p[k] >= lo[k] - 1e-9);
+            CHECK(p[k] <= hi[k] + 1e-9);
+        }
+    }
+}
