@@ -1,10 +1,13 @@
 # Physics library: no main, no argv, no files, no printing.
 add_library(jetpick_core
+  analysis/CutAnalysis.cpp
+  pick/Contact.cpp
   pick/PickGeometry.cpp
   rock/Band.cpp
   rock/RockModel.cpp
   rock/VoxelIndex.cpp
   sim/Bench.cpp
+  sim/Cut.cpp
   sim/ParamTable.cpp
   sim/Specimen.cpp
   sim/Verification.cpp

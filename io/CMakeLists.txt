@@ -1,5 +1,6 @@
 # Scene files, overrides and writers. The only library that touches files.
 add_library(jetpick_io
+  GrooveMesh.cpp
   Output.cpp
   Progress.cpp
   SceneFile.cpp

@@ -2,6 +2,8 @@ include(Catch)
 add_executable(jetpick_tests
   main.cpp
   test_band.cpp
+  test_cut.cpp
+  test_groove.cpp
   test_hex.cpp
   test_io.cpp
   test_material.cpp
@@ -11,7 +13,7 @@ add_executable(jetpick_tests
   test_verify.cpp
 )
 target_link_libraries(jetpick_tests PRIVATE jetpick_core jetpick_io jetpick_warnings Catch2::Catch2
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(jetpick_tests PRIVATE JETPICK_BINARY="$<TARGET_FILE:jetpick>"
                                                  JETPICK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(jetpick_tests jetpick)

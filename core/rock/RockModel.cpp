@@ -173,7 +173,7 @@ double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) {
 } // namespace
 
 double EnergyAccount::balanceErrorRel() const {
-    const double right = internal + kinetic + dissipated() + eroded;
+    const double right = internal + kinetic + dissipated() + eroded + frozen;
     const double scale = std::max({std::abs(externalWork), std::abs(right), 1e-300});
     return std::abs(externalWork - right) / scale;
 }
@@ -275,6 +275,68 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
     makeBlocks(m->topology.nodeSegments, m->nodeBlockSegments);
     m->cellBlockSums.assign(kCellSums * (m->cellBlockRuns.size() - 1), 0.0);
     m->nodeBlockSums.assign(m->nodeBlockSegments.size() - 1, 0.0);
+    return m;
+}
+
+std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vector<Ijk>& cells) {
+    auto m = buildRockModel(cells, old.material, old.dynamics);
+    const double volume = std::pow(old.dynamics.voxel, 3), nodeShare = old.cellMass / 8.0;
+    const double invHg = old.hourglassStiffness > 0 ? 1.0 / old.hourglassStiffness : 0.0;
+    // Stored energy of the cells carried over, and kinetic energy (half-step velocities) of the
+    // nodes with their old and new masses: the differences are what leaves with the window.
+    double storedOld = 0, storedNew = 0, hourglassOld = 0, hourglassNew = 0, kineticOld = 0, kineticNew = 0;
+    auto cellStored = [&](const RockModel& r, size_t e, double& hg) {
+        const Sym6 s{r.sxx[e], r.syy[e], r.szz[e], r.sxy[e], r.syz[e], r.sxz[e]};
+        double q2 = 0;
+        for (const PaddedArray<float>& q : r.hourglass) q2 += double(q[e]) * q[e];
+        hg += 0.5 * q2 * invHg;
+        return elasticEnergyDensity(r.material, s) * volume;
+    };
+    for (size_t e = 0; e < old.numCells; ++e)
+        if (old.status[e] == static_cast<uint8_t>(CellStatus::Active)) storedOld += cellStored(old, e, hourglassOld);
+    for (size_t e = 0; e < m->numCells; ++e) {
+        const uint32_t o = old.index->cellIndex(m->topology.cellIjk[e]);
+        if (o == kNoIndex || old.status[o] != static_cast<uint8_t>(CellStatus::Active)) continue;
+        m->sxx[e] = old.sxx[o];
+        m->syy[e] = old.syy[o];
+        m->szz[e] = old.szz[o];
+        m->sxy[e] = old.sxy[o];
+        m->syz[e] = old.syz[o];
+        m->sxz[e] = old.sxz[o];
+        m->plasticStrain[e] = old.plasticStrain[o];
+        m->crackStrain[e] = old.crackStrain[o];
+        for (int i = 0; i < 12; ++i) m->hourglass[i][e] = old.hourglass[i][o];
+        m->bulkStress[e] = old.bulkStress[o];
+        m->strength[e] = old.strength[o];
+        storedNew += cellStored(*m, e, hourglassNew);
+    }
+    for (size_t n = 0; n < old.numNodes; ++n)
+        kineticOld += 0.5 * old.nodeCellCount[n] * nodeShare *
+                      (old.vx[n] * old.vx[n] + old.vy[n] * old.vy[n] + old.vz[n] * old.vz[n]);
+    for (size_t n = 0; n < m->numNodes; ++n) {
+        const uint32_t o = old.index->nodeIndex(m->topology.nodeIjk[n]);
+        if (o == kNoIndex || old.nodeCellCount[o] == 0) continue;
+        m->ux[n] = old.ux[o];
+        m->uy[n] = old.uy[o];
+        m->uz[n] = old.uz[o];
+        m->vx[n] = old.vx[o];
+        m->vy[n] = old.vy[o];
+        m->vz[n] = old.vz[o];
+        kineticNew += 0.5 * m->nodeCellCount[n] * nodeShare *
+                      (m->vx[n] * m->vx[n] + m->vy[n] * m->vy[n] + m->vz[n] * m->vz[n]);
+    }
+    m->energy = old.energy;
+    m->energy.frozen += (storedOld - storedNew) + (hourglassOld - hourglassNew) + (kineticOld - kineticNew);
+    m->energy.kinetic = old.energy.kinetic - (kineticOld - kineticNew);
+    m->hourglassEnergy = old.hourglassEnergy - (hourglassOld - hourglassNew);
+    m->hourglassEnergyAhead = old.hourglassEnergyAhead - (hourglassOld - hourglassNew);
+    m->aheadWork = old.aheadWork;
+    m->time = old.time;
+    m->step = old.step;
+    m->erodedCells = old.erodedCells;
+    m->removedNodes = old.removedNodes;
+    m->plasticReturns = old.plasticReturns;
+    m->loadWork = old.loadWork;
     return m;
 }
 
@@ -431,6 +493,25 @@ double boundaryPhase(RockModel& m) {
         }
     }
     m.energy.boundary += absorbed;
+    double loadWork = 0.0;
+    for (const NodeLoad& l : m.nodeLoads) {
+        const int c = m.nodeCellCount[l.node];
+        if (c == 0) continue;
+        double f[3];
+        gatherNode(g, l.node, f[0], f[1], f[2]);
+        const double mass = c * nodeShare;
+        for (int i = 0; i < 3; ++i) {
+            double& vi = v[i][l.node];
+            const double vOld = vi - dt * f[i] / mass;
+            const double vNew = vi + dt * l.f[i] / mass;
+            u[i][l.node] += dt * (vNew - vi);
+            kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
+            vi = vNew;
+            loadWork += l.f[i] * 0.5 * (vOld + vNew) * dt;
+        }
+    }
+    m.loadWork += loadWork;
+    m.energy.externalWork += loadWork;
     return kineticFix;
 }
 

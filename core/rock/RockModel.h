@@ -64,6 +64,12 @@ struct Dashpot {
     double c[3];
 };
 
+/// A force on a node during the next step (set before rockStep(), e.g. by the pick contact), N.
+struct NodeLoad {
+    uint32_t node;
+    double f[3];
+};
+
 /// Energy accounts, J. `internal` and `kinetic` are current values (see rockEnergy()); the others
 /// accumulate over the run.
 struct EnergyAccount {
@@ -74,8 +80,9 @@ struct EnergyAccount {
     double viscous = 0;      ///< dissipated by bulk viscosity
     double boundary = 0;     ///< absorbed by the dashpots
     double eroded = 0;       ///< elastic + kinetic energy removed with eroded cells
+    double frozen = 0;       ///< elastic + kinetic energy of cells that left a moving window
     double dissipated() const { return plasticCrack + viscous + boundary; }
-    /// |W_ext - (internal + kinetic + dissipated + eroded)| over the larger side.
+    /// |W_ext - (internal + kinetic + dissipated + eroded + frozen)| over the larger side.
     double balanceErrorRel() const;
 };
 
@@ -112,6 +119,8 @@ struct RockModel {
 
     std::vector<VelocityBoundary> velocityBoundaries;
     std::vector<Dashpot> dashpots;
+    std::vector<NodeLoad> nodeLoads; ///< applied in every step until changed; their work is external work
+    double loadWork = 0;             ///< work of nodeLoads so far (part of energy.externalWork), J
 
     EnergyAccount energy;
     double time = 0;
@@ -134,6 +143,13 @@ struct RockModel {
 /// Builds a rock over `cells` (voxel coordinates; cell (i,j,k) spans [i h, (i+1) h] etc.).
 std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const RockMaterial& material,
                                           const RockDynamics& dynamics);
+
+/// A new rock over `cells` that carries on from `old`: the state of every cell and node present in
+/// both is copied (new ones start at rest and unstressed), the time, step, counters and energy
+/// accounts continue, and the stored and kinetic energy of what `old` had and the new rock lacks
+/// goes to energy.frozen. Eroded cells of `old` should not be in `cells`. Boundary conditions,
+/// loads and the time step are those of a fresh rock: the caller sets them again.
+std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vector<Ijk>& cells);
 
 /// Critical time step of one cell by the element eigenvalue bound (Irons): 2 / omega_max with
 /// omega_max^2 the largest eigenvalue of the cell's stiffness over its lumped nodal mass. The bound

@@ -119,6 +119,12 @@ std::vector<ParamSpec> buildTable() {
              "simulated pick speed over the physical speed (reported)"),
         real("pick.penalty_scale", "-", 1.0, 1.0e-3, 1.0e4, incl, M(pick.penaltyScale),
              "contact penalty stiffness multiplier"),
+        real("pick.window_ahead_depths", "-", 1.0, 0.5, 50.0, incl, M(pick.windowAhead),
+             "active rock window ahead of the pick nose, in cutting depths"),
+        real("pick.window_behind_depths", "-", 1.0, 0.0, 50.0, incl, M(pick.windowBehind),
+             "active rock window behind the pick's rear at the rock, in cutting depths"),
+        real("pick.window_step_depths", "-", 1.0, 0.05, 50.0, incl, M(pick.windowStep),
+             "pick travel between moves of the window, in cutting depths"),
 
         real("water.density", "kg/m^3", 1.0, 100.0, 5000.0, incl, M(water.density), "rest density rho0"),
         real("water.viscosity", "Pa s", 1.0, 0.0, 10.0, incl, M(water.viscosity), "dynamic viscosity"),

@@ -56,6 +56,9 @@ struct PickDesc {
     double speed = 2.0 / 60.0;        ///< physical cutting speed, m/s (2 m/min)
     double speedUp = 100.0;           ///< simulated speed / physical speed, -
     double penaltyScale = 1.0;        ///< contact penalty stiffness multiplier, -
+    double windowAhead = 3.0;         ///< active window ahead of the nose, in cutting depths
+    double windowBehind = 1.5;        ///< active window behind the pick's rear at the rock, in depths
+    double windowStep = 1.0;          ///< pick travel between window moves, in cutting depths
 };
 
 /// Water and its equation of state (LS-DYNA Grueneisen constants of the study).

@@ -1,0 +1,163 @@
+#include "sim/Cut.h"
+
+#include "sim/Specimen.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+namespace jetpick {
+namespace {
+
+uint64_t cellKey(const Ijk& c) {
+    const auto u = [](int32_t v) {
+        return static_cast<uint64_t>(static_cast<uint32_t>(v + (1 << 20))) & 0x1fffffu;
+    };
+    return (u(c.i) << 42) | (u(c.j) << 21) | u(c.k);
+}
+
+} // namespace
+
+PickShape pickShapeFromScene(const PickDesc& p) {
+    PickShape s;
+    s.noseRadius = p.noseRadius;
+    s.coneHalfAngle = p.coneHalfAngle;
+    s.carbideDiameter = p.carbideDiameter;
+    s.bodyHalfAngle = p.bodyHalfAngle;
+    s.bodyDiameter = p.bodyDiameter;
+    s.attackAngle = p.attackAngle;
+    return s;
+}
+
+CutSimulation::CutSimulation(const SceneDesc& scene)
+    : mScene(scene), mGeometry(pickShapeFromScene(scene.pick)) {
+    const RockDesc& r = scene.rock;
+    const PickDesc& p = scene.pick;
+    const double h = r.voxelSize, d = p.depth;
+    BandSpec spec;
+    spec.voxel = h;
+    spec.depth = d;
+    spec.travel = p.travel;
+    spec.bandDepths = r.bandDepths;
+    spec.blockLength = r.blockLength;
+    spec.blockWidth = r.blockWidth;
+    spec.blockHeight = r.blockHeight;
+    mBand = cutBand(spec);
+
+    mSpeed = p.speed * p.speedUp;
+    // The nose's front (tip + R along x at the nose centre height) starts two cells off the face.
+    mStartX = -(p.noseRadius + 2.0 * h);
+    mEntryTravel = 2.0 * h;
+    Vec3 lo, hi;
+    mGeometry.boxBelow(d + 2.0 * h, 0.0, lo, hi);
+    mBehind = -lo[0] + p.windowBehind * d;
+    mAhead = hi[0] + p.windowAhead * d;
+    buildWindow(true);
+}
+
+Vec3 CutSimulation::tip() const {
+    return {mStartX + mTravel, 0.0, -mScene.pick.depth};
+}
+
+void CutSimulation::buildWindow(bool first) {
+    const double h = mScene.rock.voxelSize;
+    const double x = mStartX + mTravel;
+    CutBand w = mBand;
+    w.lo.i = std::max(mBand.lo.i, static_cast<int>(std::floor((x - mBehind) / h)));
+    w.hi.i = std::min(mBand.hi.i, static_cast<int>(std::ceil((x + mAhead) / h)));
+    w.hi.i = std::max(w.hi.i, w.lo.i + 1);
+    w.blockFace[0] = mBand.blockFace[0] && w.lo.i == mBand.lo.i;
+    w.blockFace[1] = mBand.blockFace[1] && w.hi.i == mBand.hi.i;
+    if (!first && w.lo.i == mWindow.lo.i && w.hi.i == mWindow.hi.i) {
+        mWindowTipX = x;
+        return;
+    }
+
+    // The cells of the window, less everything removed so far.
+    std::unordered_set<uint64_t> removed;
+    if (mRock)
+        for (size_t e = 0; e < mRock->numCells; ++e)
+            if (mRock->status[e] != static_cast<uint8_t>(CellStatus::Active))
+                mFrozenRemoved.push_back(mRock->topology.cellIjk[e]);
+    for (const Ijk& c : mFrozenRemoved) removed.insert(cellKey(c));
+    std::vector<Ijk> cells;
+    for (const Ijk& c : bandCells(w))
+        if (!removed.count(cellKey(c))) cells.push_back(c);
+    // Cells removed while in an older window stay in the record once (they are not in any newer one).
+    std::sort(mFrozenRemoved.begin(), mFrozenRemoved.end(),
+              [](const Ijk& a, const Ijk& b) { return cellKey(a) < cellKey(b); });
+    mFrozenRemoved.erase(std::unique(mFrozenRemoved.begin(), mFrozenRemoved.end()), mFrozenRemoved.end());
+
+    if (first) {
+        mRock =
+            buildRockModel(cells, rockMaterialFromScene(mScene.rock, h), rockDynamicsFromScene(mScene.rock));
+    } else {
+        mRock = rebuildRockModel(*mRock, cells);
+        ++mRebuilds;
+    }
+    mWindow = w;
+    applyBandBoundary(*mRock, w, mScene.rock.boundary);
+    const double k = contactStiffness(*mRock, mScene.pick.penaltyScale);
+    mRock->dt *= contactTimeStepFactor(*mRock, k);
+    if (!mContact) mContact = std::make_unique<PickContact>(mGeometry, k, mScene.pick.friction);
+    mRefreshEvery = std::max<size_t>(1, static_cast<size_t>(0.25 * h / (mSpeed * mRock->dt)));
+    mReach = h;
+    mWindowTipX = x;
+    mLargestWindow = std::max(mLargestWindow, mRock->numCells);
+    refreshContact();
+}
+
+void CutSimulation::refreshContact() {
+    mContact->refresh(*mRock, tip(), 0.0, mReach);
+    mStepsSinceRefresh = 0;
+}
+
+void CutSimulation::step() {
+    const double d = mScene.pick.depth;
+    if (mTravel - (mWindowTipX - mStartX) >= mScene.pick.windowStep * d) buildWindow(false);
+    if (mStepsSinceRefresh >= mRefreshEvery) refreshContact();
+
+    RockModel& m = *mRock;
+    const Vec3 velocity = {mSpeed, 0.0, 0.0};
+    const Vec3 onPick = mContact->apply(m, tip(), velocity);
+    rockStep(m);
+    ++mStepsSinceRefresh;
+    mElementSteps += double(m.numCells);
+    const double fc = -onPick[0];
+    mPickWork += fc * mSpeed * m.dt;
+    mTravel += mSpeed * m.dt;
+    mHistory.push_back({mTravel, m.time, fc, onPick[2], onPick[1]});
+
+    // Stresses and the kinetic share, sampled about a hundred times over the cut.
+    const size_t every =
+        std::max<size_t>(1, static_cast<size_t>(mScene.pick.travel / (mSpeed * m.dt) / 100.0));
+    if (m.step % every == 0) {
+        double tensile, compressive;
+        principalStressRange(m, tensile, compressive);
+        mMaxTensile = std::max(mMaxTensile, tensile);
+        mMaxCompressive = std::min(mMaxCompressive, compressive);
+        if (mTravel > mEntryTravel + d) {
+            updateEnergy(m);
+            if (m.energy.internal > 0)
+                mKineticRatio = std::max(mKineticRatio, m.energy.kinetic / m.energy.internal);
+        }
+    }
+}
+
+bool CutSimulation::done() const {
+    return mTravel >= mScene.pick.travel;
+}
+
+double CutSimulation::progress() const {
+    return std::min(1.0, mTravel / mScene.pick.travel);
+}
+
+std::vector<Ijk> CutSimulation::removedCells() const {
+    std::vector<Ijk> cells = mFrozenRemoved;
+    for (size_t e = 0; e < mRock->numCells; ++e)
+        if (mRock->status[e] != static_cast<uint8_t>(CellStatus::Active))
+            cells.push_back(mRock->topology.cellIjk[e]);
+    return cells;
+}
+
+} // namespace jetpick

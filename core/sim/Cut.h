@@ -1,0 +1,96 @@
+#pragma once
+// A linear, unrelieved cut: the rigid pick moves along x at depth d through the voxel rock
+// (DESIGN §2.1, §2.2), the scene type "cut".
+//
+// The pick starts with its nose just outside the block's entry face x = 0 and travels
+// `pick.travel` along x at speed = physical speed * speed-up; the rock density is multiplied by
+// `rock.mass_scaling`. Only a window of the cut band around the pick is active: from
+// `pick.window_behind_depths` d behind the pick's rear at the rock to `pick.window_ahead_depths` d
+// ahead of the nose. When the pick has moved `pick.window_step_depths` d the window is rebuilt
+// further on: cells behind it are frozen (their energy goes to energy.frozen), new cells ahead start
+// at rest, and the cells eroded so far are kept as the groove. The truncation faces of the window
+// get the scene's rock boundary (dashpots or fixed).
+//
+// Forces, sampled every step: Fc the cutting force (the rock's resistance along x, positive), Fn the
+// normal force (the rock pushing the pick up, positive), Fs the lateral force (along y).
+//
+// The caller owns the loop: while (!cut.done()) cut.step();
+
+#include "pick/Contact.h"
+#include "pick/PickGeometry.h"
+#include "rock/Band.h"
+#include "rock/RockModel.h"
+#include "sim/SceneDesc.h"
+
+#include <memory>
+#include <vector>
+
+namespace jetpick {
+
+struct ForceSample {
+    double travel; ///< pick travel from the start, m
+    double time;   ///< simulated time, s
+    double fc, fn, fs;
+};
+
+/// Pick shape of a scene.
+PickShape pickShapeFromScene(const PickDesc& pick);
+
+class CutSimulation {
+  public:
+    explicit CutSimulation(const SceneDesc& scene);
+
+    void step();
+    bool done() const;
+    double progress() const; ///< in [0, 1]
+
+    const RockModel& rock() const { return *mRock; }
+    const PickGeometry& pick() const { return mGeometry; }
+    const std::vector<ForceSample>& history() const { return mHistory; }
+
+    /// Tip position now, m.
+    Vec3 tip() const;
+    /// Tip x where the nose first touches the block face (travel origin of the entry), m.
+    double entryTravel() const { return mEntryTravel; }
+    double speed() const { return mSpeed; } ///< simulated pick speed, m/s
+    /// Work the pick has done: integral of Fc times the pick speed over time, J.
+    double pickWork() const { return mPickWork; }
+    /// Every cell removed so far (eroded), frozen or still in the window.
+    std::vector<Ijk> removedCells() const;
+    /// Largest tensile (>= 0) and compressive (<= 0) principal stress seen, sampled through the
+    /// run, Pa.
+    double maxTensile() const { return mMaxTensile; }
+    double maxCompressive() const { return mMaxCompressive; }
+    /// Largest ratio of kinetic to internal energy seen after the entry, -.
+    double kineticToInternal() const { return mKineticRatio; }
+    size_t windowRebuilds() const { return mRebuilds; }
+    size_t largestWindowCells() const { return mLargestWindow; }
+    /// Sum over steps of the active cells: the work the rock kernel did.
+    double elementSteps() const { return mElementSteps; }
+    const CutBand& band() const { return mBand; }
+    size_t contactCandidates() const { return mContact->candidates(); }
+
+  private:
+    void buildWindow(bool first);
+    void refreshContact();
+
+    SceneDesc mScene;
+    PickGeometry mGeometry;
+    std::unique_ptr<RockModel> mRock;
+    std::unique_ptr<PickContact> mContact;
+    CutBand mBand;
+    CutBand mWindow;
+    double mSpeed = 0, mStartX = 0, mEntryTravel = 0, mTravel = 0;
+    double mBehind = 0, mAhead = 0; ///< window extent around the tip, m
+    double mWindowTipX = 0;         ///< tip x at the last window build
+    double mReach = 0;              ///< contact candidate distance, m
+    size_t mStepsSinceRefresh = 0, mRefreshEvery = 1;
+    double mPickWork = 0;
+    double mMaxTensile = 0, mMaxCompressive = 0, mKineticRatio = 0;
+    size_t mRebuilds = 0, mLargestWindow = 0;
+    double mElementSteps = 0;
+    std::vector<Ijk> mFrozenRemoved; ///< eroded cells that left the window
+    std::vector<ForceSample> mHistory;
+};
+
+} // namespace jetpick
