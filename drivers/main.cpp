@@ -13,6 +13,7 @@
 
 #include "Output.h"
 #include "Progress.h"
+#include "RunCommon.h"
 #include "SceneFile.h"
 #include "jetpick_version.h"
 #include "rock/RockModel.h"
@@ -36,10 +37,9 @@
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using namespace jetpick;
+using namespace jetpick::driver;
 
 namespace {
-
-enum Exit { kOk = 0, kVerifyFailed = 1, kBadInput = 2, kNumerical = 3, kIo = 4 };
 
 std::string isoTime(std::chrono::system_clock::time_point t) {
     const std::time_t tt = std::chrono::system_clock::to_time_t(t);
@@ -111,18 +111,6 @@ struct RunOptions {
     std::string commandLine;
 };
 
-json energyJson(const EnergyAccount& e) {
-    return {{"external_work_J", e.externalWork},
-            {"internal_J", e.internal},
-            {"kinetic_J", e.kinetic},
-            {"dissipated_J", e.dissipated()},
-            {"eroded_J", e.eroded},
-            {"balance_error_rel", e.balanceErrorRel()},
-            {"plastic_and_crack_J", e.plasticCrack},
-            {"bulk_viscosity_J", e.viscous},
-            {"boundary_absorbed_J", e.boundary}};
-}
-
 int runCommand(const RunOptions& opt) {
     // 1. Scene: parse and check everything before anything is written.
     SceneDesc scene;
@@ -149,7 +137,12 @@ int runCommand(const RunOptions& opt) {
                          {"start_time", isoTime(startTime)}};
         writeTextAtomic(out + "/manifest.json", manifest.dump(2) + "\n");
 
-        // 3. Build the modules the scene names (a specimen: the rock only).
+        // 3. Build the modules the scene names.
+        if (scene.type == "cut") {
+            RunContext ctx{out, opt.quiet, threads, manifest, versionJson(), wallStart};
+            return runCut(scene, ctx);
+        }
+        // A specimen: the rock only.
         SpecimenTest test(scene.specimen, scene.rock);
         RockModel& rock = test.rock();
         if (!opt.quiet)

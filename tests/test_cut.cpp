@@ -1,33 +1,104 @@
 // The linear cut: contact forces, momentum, energy, the moving window.
+#include "rock/Band.h"
 #include "sim/Cut.h"
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
+#include <omp.h>
 
 using namespace jetpick;
 
-TEST_CASE("explore cut", "[cut][explore][.]") {
+namespace {
+/// A small, short cut that runs in a few seconds.
+SceneDesc smallCut() {
     SceneDesc s;
-    s.pick.depth = 5e-3;
-    s.pick.travel = 25e-3;
+    s.pick.depth = 4e-3;
+    s.pick.travel = 12e-3;
     s.rock.voxelSize = 1e-3;
-    s.rock.bandDepths = 2.0;
     s.pick.speedUp = 300;
-    CutSimulation cut(s);
-    const auto t0 = std::chrono::steady_clock::now();
-    size_t n = 0;
-    while (!cut.done()) {
-        cut.step();
-        if (++n % 2000 == 0) {
-            const auto& f = cut.history().back();
-            std::printf("travel %.2f mm Fc %.1f Fn %.1f Fs %.1f cells %zu cand %zu eroded %zu\n",
-                        f.travel * 1e3, f.fc, f.fn, f.fs, cut.rock().numCells, cut.contactCandidates(),
-                        cut.rock().erodedCells);
+    s.pick.windowStep = 0.5;
+    return s;
+}
+} // namespace
+
+TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][contact]") {
+    // A free elastic block (no supports, strengths out of reach) pushed by the pick moving into
+    // it: the rock's momentum change equals the impulse of the force on the pick, reversed, to
+    // round-off, because the internal forces of every cell sum to zero.
+    RockMaterial mat =
+        makeRockMaterial(2456, 29.57e9, 0.26, 1e12, 1e11, 1e9, 35, 5, 0.2, 0.01, 0.99, 0.2, 1e-3);
+    RockDynamics dyn;
+    dyn.voxel = 1e-3;
+    auto rock = buildRockModel(boxCells({0, -6, -8}, {12, 6, 0}), mat, dyn);
+    const PickGeometry geometry(PickShape{});
+    const double k = contactStiffness(*rock, 1.0);
+    rock->dt *= contactTimeStepFactor(*rock, k);
+    PickContact contact(geometry, k, 0.2);
+    const Vec3 velocity = {2.0, 0.0, -0.5};
+    Vec3 tip = {3e-3, 0.0, -1e-3};
+    Vec3 impulse = {0, 0, 0};
+    size_t touched = 0;
+    for (int s = 0; s < 600; ++s) {
+        if (s % 20 == 0) contact.refresh(*rock, tip, 0.0, 1e-3);
+        const Vec3 onPick = contact.apply(*rock, tip, velocity);
+        touched = std::max(touched, contact.inContact());
+        rockStep(*rock);
+        for (int i = 0; i < 3; ++i) {
+            impulse[i] -= onPick[i] * rock->dt;
+            tip[i] += velocity[i] * rock->dt;
         }
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("steps %zu wall %.1f s, %.3g element-steps/s, rebuilds %zu\n", n, wall,
-                cut.elementSteps() / wall, cut.windowRebuilds());
+    REQUIRE(touched > 3);
+    REQUIRE(rock->erodedCells == 0);
+    const double nodeShare = rock->cellMass / 8.0;
+    Vec3 momentum = {0, 0, 0};
+    for (size_t n = 0; n < rock->numNodes; ++n) {
+        const double m = rock->nodeCellCount[n] * nodeShare;
+        momentum[0] += m * rock->vx[n];
+        momentum[1] += m * rock->vy[n];
+        momentum[2] += m * rock->vz[n];
+    }
+    const double scale = std::abs(impulse[0]) + std::abs(impulse[2]);
+    REQUIRE(scale > 0);
+    for (int i = 0; i < 3; ++i) CHECK(std::abs(momentum[i] - impulse[i]) < 1e-9 * scale);
+    // The pick pushed forward and down: the rock moves that way.
+    CHECK(impulse[0] > 0);
+    CHECK(impulse[2] < 0);
+}
+
+TEST_CASE("a short cut: forces, groove, energy, moving window, threads", "[cut]") {
+    const SceneDesc s = smallCut();
+    auto run = [&](int threads) {
+        const int saved = omp_get_max_threads();
+        omp_set_num_threads(threads);
+        auto cut = std::make_unique<CutSimulation>(s);
+        while (!cut->done()) cut->step();
+        omp_set_num_threads(saved);
+        return cut;
+    };
+    auto a = run(2);
+    const auto& h = a->history();
+    REQUIRE(!h.empty());
+    double fc = 0, fn = 0, fs = 0;
+    for (const auto& f : h) {
+        REQUIRE(std::isfinite(f.fc + f.fn + f.fs));
+        fc += f.fc;
+        fn += f.fn;
+        fs += f.fs;
+    }
+    CHECK(fc > 0);
+    CHECK(fn > 0);
+    CHECK(std::abs(fs) < 0.05 * fc); // the cut is symmetric about y = 0
+    CHECK(a->windowRebuilds() > 0);
+    CHECK(a->largestWindowCells() < bandCells(a->band()).size());
+    CHECK(!a->removedCells().empty());
+    CHECK(a->pickWork() > 0);
+    RockModel& rock = const_cast<RockModel&>(a->rock());
+    updateEnergy(rock);
+    CHECK(rock.energy.balanceErrorRel() < 0.05);
+    // Thread count does not change the result.
+    auto b = run(1);
+    REQUIRE(b->history().size() == h.size());
+    CHECK(b->history().back().fc == h.back().fc);
+    CHECK(b->pickWork() == a->pickWork());
 }

@@ -97,9 +97,10 @@ TEST_CASE("rock.vdb round trip", "[io][vdb]") {
 TEST_CASE("a run folder holds every promised file and a completed summary", "[io][run]") {
     const fs::path dir = tempDir("run");
     const fs::path out = dir / "out";
-    const std::string cmd = std::string(JETPICK_BINARY) +
-                            " run --quiet --set rock.voxel_mm=1 --set output.vtk_snapshots=2" + " --out " +
-                            out.string();
+    const std::string cmd =
+        std::string(JETPICK_BINARY) +
+        " run --quiet --set scene.type=specimen --set rock.voxel_mm=1 --set output.vtk_snapshots=2" +
+        " --out " + out.string();
     REQUIRE(shell(cmd) == 0);
     for (const char* f :
          {"summary.json", "manifest.json", "scene.resolved.toml", "rock.vdb", "rock.pvd", "specimen.csv"})

@@ -110,9 +110,21 @@ TEST_CASE("scene errors name file, line and key", "[scene][errors]") {
         CHECK(std::string(e.what()).find("ASCII") != std::string::npos);
     }
     SECTION("relation between keys") {
-        const auto e = parseError("[rock]\nvoxel_mm = 8\n[specimen]\nlength_mm = 10\n");
+        const auto e =
+            parseError("[scene]\ntype = \"specimen\"\n[rock]\nvoxel_mm = 8\n[specimen]\nlength_mm = 10\n");
         CHECK(e.key == "specimen.length_mm");
+        CHECK(e.line == 6);
+    }
+    SECTION("a cut shallower than two cells is refused") {
+        const auto e = parseError("[rock]\nvoxel_mm = 1\n[pick]\ndepth_mm = 1.5\n");
+        CHECK(e.key == "pick.depth_mm");
         CHECK(e.line == 4);
+        CHECK(std::string(e.what()).find("two cells") != std::string::npos);
+    }
+    SECTION("a jet mode is refused until the jet is built") {
+        const auto e = parseError("[jet]\nmode = \"JCP\"\n");
+        CHECK(e.key == "jet.mode");
+        CHECK(e.line == 2);
     }
 }
 

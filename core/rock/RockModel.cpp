@@ -334,6 +334,7 @@ std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vec
     m->time = old.time;
     m->step = old.step;
     m->erodedCells = old.erodedCells;
+    m->erodedByCrack = old.erodedByCrack;
     m->removedNodes = old.removedNodes;
     m->plasticReturns = old.plasticReturns;
     m->loadWork = old.loadWork;
@@ -770,6 +771,7 @@ double erosionPhase(RockModel& m) {
             m.bulkStress[e] = 0.0f;
             m.status[e] = static_cast<uint8_t>(CellStatus::Eroded);
             ++m.erodedCells;
+            if (m.crackStrain[e] >= m.material.erosionDamage * m.material.crackStrainFull) ++m.erodedByCrack;
             for (int a = 0; a < hex::kNodes; ++a) {
                 const size_t n = m.topology.cellNodes[8 * e + a];
                 const double v2 = m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n];

@@ -126,6 +126,7 @@ struct RockModel {
     double time = 0;
     size_t step = 0;
     size_t erodedCells = 0;
+    size_t erodedByCrack = 0; ///< of erodedCells: those whose tensile damage reached the threshold
     size_t removedNodes = 0;
     size_t plasticReturns = 0; ///< cell updates that went through a plastic or tension return
 

@@ -50,8 +50,8 @@ ParamSpec choice(const char* key, std::vector<std::string> choices, std::string*
 std::vector<ParamSpec> buildTable() {
     const bool excl = true, incl = false;
     return {
-        choice("scene.type", {"specimen"}, M(type),
-               "what the scene simulates: a laboratory specimen test on the voxel rock"),
+        choice("scene.type", {"cut", "specimen"}, M(type),
+               "what the scene simulates: the pick's linear cut, or a laboratory specimen test of the rock"),
 
         real("rock.density", "kg/m^3", 1.0, 100.0, 20000.0, incl, M(rock.density), "rock density"),
         real("rock.youngs_modulus_GPa", "GPa", GPa, 0.1, 1000.0, incl, M(rock.youngsModulus),

@@ -36,7 +36,7 @@ struct RockDesc {
     double blockWidth = 0.400;            ///< along y, m
     double blockHeight = 0.200;           ///< along z, m
     /// Half-width and depth of the active band around the cut path, in cutting depths.
-    double bandDepths = 3.0;
+    double bandDepths = 2.0;
 };
 
 /// Pick: rigid cemented-carbide cone (DESIGN §1 and §2.2).
@@ -108,7 +108,7 @@ struct OutputDesc {
 };
 
 struct SceneDesc {
-    std::string type = "specimen"; ///< scene type; "specimen" is the rock-only laboratory test
+    std::string type = "cut"; ///< scene type: "cut" (the pick's linear cut) or "specimen" (a rock test)
     RockDesc rock;
     PickDesc pick;
     WaterDesc water;

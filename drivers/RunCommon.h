@@ -1,0 +1,46 @@
+#pragma once
+// What the run drivers share: exit codes, the run folder context and the JSON of common records.
+
+#include "rock/RockModel.h"
+#include "sim/SceneDesc.h"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace jetpick::driver {
+
+using json = nlohmann::ordered_json;
+
+enum Exit { kOk = 0, kVerifyFailed = 1, kBadInput = 2, kNumerical = 3, kIo = 4 };
+
+/// A run in progress: its folder (already made, holding the resolved scene and the manifest).
+struct RunContext {
+    std::string out;
+    bool quiet = false;
+    int threads = 1;
+    json manifest;
+    json version;
+    std::chrono::steady_clock::time_point wallStart;
+};
+
+inline json energyJson(const EnergyAccount& e) {
+    return {{"external_work_J", e.externalWork},
+            {"internal_J", e.internal},
+            {"kinetic_J", e.kinetic},
+            {"dissipated_J", e.dissipated()},
+            {"eroded_J", e.eroded},
+            {"frozen_J", e.frozen},
+            {"balance_error_rel", e.balanceErrorRel()},
+            {"plastic_and_crack_J", e.plasticCrack},
+            {"bulk_viscosity_J", e.viscous},
+            {"boundary_absorbed_J", e.boundary}};
+}
+
+/// Stamps the end time into the manifest and writes it (before the summary, which comes last).
+void writeFinalManifest(RunContext& ctx);
+
+/// Runs a "cut" scene into the context's folder; returns the exit code.
+int runCut(const SceneDesc& scene, RunContext& ctx);
+
+} // namespace jetpick::driver

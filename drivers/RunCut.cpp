@@ -1,0 +1,197 @@
+// jetpick run for a "cut" scene: the pick's linear cut through the voxel rock.
+#include "GrooveMesh.h"
+#include "Output.h"
+#include "Progress.h"
+#include "RunCommon.h"
+#include "analysis/CutAnalysis.h"
+#include "sim/Cut.h"
+
+#include <fmt/core.h>
+#include <iostream>
+#include <sstream>
+
+namespace jetpick::driver {
+
+void writeFinalManifest(RunContext& ctx) {
+    const std::time_t tt = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&tt, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    ctx.manifest["end_time"] = buf;
+    writeTextAtomic(ctx.out + "/manifest.json", ctx.manifest.dump(2) + "\n");
+}
+
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string forceCsv(const std::vector<ForceSample>& history) {
+    std::string s = "travel_mm,time_s,Fc_N,Fn_N,Fs_N\n";
+    s.reserve(history.size() * 56);
+    for (const ForceSample& f : history)
+        s += fmt::format("{:.6f},{:.9g},{:.6g},{:.6g},{:.6g}\n", f.travel * 1e3, f.time, f.fc, f.fn, f.fs);
+    return s;
+}
+
+} // namespace
+
+int runCut(const SceneDesc& scene, RunContext& ctx) {
+    const std::string& out = ctx.out;
+    CutSimulation cut(scene);
+    if (!ctx.quiet)
+        std::cerr << fmt::format("jetpick: cut at d = {} mm over {} mm, voxel {} mm, pick speed {:.3g} m/s "
+                                 "(speed-up {}), mass scaling {}, {} cells in the window, dt {:.3g} s, "
+                                 "{} threads -> {}\n",
+                                 scene.pick.depth * 1e3, scene.pick.travel * 1e3, scene.rock.voxelSize * 1e3,
+                                 cut.speed(), scene.pick.speedUp, scene.rock.massScaling, cut.rock().numCells,
+                                 cut.rock().dt, ctx.threads, out);
+
+    const int snapshots = scene.output.vtkSnapshots;
+    std::vector<std::pair<double, std::string>> pvd;
+    double rockSeconds = 0, outputSeconds = 0;
+    int nextSnapshot = 0;
+    Progress progress("cut", ctx.quiet);
+    if (snapshots > 0) makeDirectory(out + "/vtk");
+    auto snapshot = [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::string name = fmt::format("vtk/rock_{:06d}.vtu", cut.rock().step);
+        writeRockVtu(out + "/" + name, cut.rock());
+        pvd.emplace_back(cut.rock().time, name);
+        writePvd(out + "/rock.pvd", pvd);
+        outputSeconds += seconds(t0);
+    };
+    try {
+        while (!cut.done()) {
+            if (snapshots > 0 && cut.progress() * snapshots >= nextSnapshot) {
+                snapshot();
+                ++nextSnapshot;
+            }
+            const auto t0 = std::chrono::steady_clock::now();
+            cut.step();
+            rockSeconds += seconds(t0);
+            const ForceSample& f = cut.history().back();
+            progress.update(cut.progress(),
+                            fmt::format("travel {:.1f} mm  Fc {:.0f} N", f.travel * 1e3, f.fc));
+        }
+    } catch (const NumericalError& e) {
+        progress.finish("failed");
+        std::cerr << fmt::format(
+            "jetpick: numerical failure at step {}, time {:.6g} s, pick travel {:.3f} mm: {}\n", e.step,
+            e.time, cut.history().empty() ? 0.0 : cut.history().back().travel * 1e3, e.what());
+        writeRockVtu(out + "/last_state.vtu", cut.rock());
+        writeTextAtomic(out + "/force.csv", forceCsv(cut.history()));
+        json summary = {{"status", "failed"},
+                        {"error", e.what()},
+                        {"failed_step", e.step},
+                        {"failed_time_s", e.time},
+                        {"version", ctx.version}};
+        writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n");
+        return kNumerical;
+    }
+    RockModel& rock = const_cast<RockModel&>(cut.rock());
+    updateEnergy(rock);
+    if (snapshots > 0) snapshot();
+    progress.finish(fmt::format("done, {} steps", rock.step));
+
+    // Analysis: the steady part, its forces, the groove and the specific energy.
+    const double d = scene.pick.depth, h = scene.rock.voxelSize;
+    const auto& history = cut.history();
+    const double from = steadyStart(history, cut.entryTravel(), d);
+    const double to = history.empty() ? 0.0 : history.back().travel;
+    const ForceStatistics fs = forceStatistics(history, from, to, 0.5 * h);
+    const std::vector<Ijk> removed = cut.removedCells();
+    // Travel t puts the tip at x = start + t: the groove under the steady part.
+    const double startX = cut.tip()[0] - to;
+    const GrooveProfile groove = grooveProfile(removed, h, startX + from, startX + to);
+    const double specificEnergy = groove.area > 0 ? fs.cuttingMean / groove.area : 0.0; // J/m^3
+
+    const auto t0 = std::chrono::steady_clock::now();
+    writeTextAtomic(out + "/force.csv", forceCsv(history));
+    {
+        std::ostringstream os;
+        os << "y_mm,z_mm\n";
+        for (size_t i = 0; i < groove.y.size(); ++i)
+            os << fmt::format("{:.4f},{:.4f}\n", groove.y[i] * 1e3, groove.z[i] * 1e3);
+        writeTextAtomic(out + "/groove_profile.csv", os.str());
+    }
+    const TriangleMesh mesh = grooveMesh(removed, h);
+    writePly(out + "/groove.ply", mesh);
+    writeStl(out + "/groove.stl", mesh);
+    if (scene.output.vdb) writeRockVdb(out + "/rock.vdb", rock);
+    outputSeconds += seconds(t0);
+
+    double maxTensile = cut.maxTensile(), maxCompressive = cut.maxCompressive();
+    {
+        double hi, lo;
+        principalStressRange(rock, hi, lo);
+        maxTensile = std::max(maxTensile, hi);
+        maxCompressive = std::min(maxCompressive, lo);
+    }
+    const double wall = seconds(ctx.wallStart);
+    json summary = {
+        {"status", "completed"},
+        {"scene_type", scene.type},
+        {"mode", scene.jet.mode},
+        {"pressure_MPa", scene.jet.mode == "none" ? 0.0 : scene.jet.pressure * 1e-6},
+        {"depth_mm", d * 1e3},
+        {"distance_mm", scene.jet.distance * 1e3},
+        {"fidelity", "custom"},
+        {"force",
+         {{"cutting_mean_N", fs.cuttingMean},
+          {"cutting_std_N", fs.cuttingStd},
+          {"cutting_peak_N", fs.cuttingPeak},
+          {"cutting_max_N", fs.cuttingMax},
+          {"normal_mean_N", fs.normalMean},
+          {"lateral_mean_N", fs.lateralMean},
+          {"chips", fs.chips},
+          {"steady_from_mm", from * 1e3},
+          {"steady_to_mm", to * 1e3}}},
+        {"groove",
+         {{"area_mm2", groove.area * 1e6},
+          {"width_mm", groove.width * 1e3},
+          {"depth_mm", groove.depth * 1e3},
+          {"volume_mm3", groove.volume * 1e9},
+          {"slices", groove.slices}}},
+        {"specific_energy_MJ_per_m3", specificEnergy * 1e-6},
+        {"stress", {{"max_compressive_MPa", maxCompressive * 1e-6}, {"max_tensile_MPa", maxTensile * 1e-6}}},
+        {"pick",
+         {{"speed_m_per_s", cut.speed()},
+          {"speed_up", scene.pick.speedUp},
+          {"mass_scaling", scene.rock.massScaling},
+          {"kinetic_to_internal_max", cut.kineticToInternal()},
+          {"work_J", cut.pickWork()},
+          {"penalty_stiffness_N_per_m", contactStiffness(rock, scene.pick.penaltyScale)}}},
+        {"energy", energyJson(rock.energy)},
+        {"rock",
+         {{"window_cells_max", cut.largestWindowCells()},
+          {"window_moves", cut.windowRebuilds()},
+          {"eroded_cells", removed.size()},
+          {"eroded_by_tension", rock.erodedByCrack},
+          {"voxel_mm", h * 1e3},
+          {"time_step_s", rock.dt},
+          {"critical_time_step_s", rock.criticalDt},
+          {"bytes_per_cell", double(rockMemoryBytes(rock)) / double(std::max<size_t>(rock.numCells, 1))}}},
+        {"timing",
+         {{"wall_s", wall},
+          {"steps", rock.step},
+          {"threads", ctx.threads},
+          {"rock_element_steps_per_s", rockSeconds > 0 ? cut.elementSteps() / rockSeconds : 0.0},
+          {"per_module_s", {{"rock_and_pick", rockSeconds}, {"output", outputSeconds}}}}},
+        {"modules", {{"rock", true}, {"pick", true}, {"jet", false}}},
+        {"version", ctx.version}};
+    writeFinalManifest(ctx);
+    writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n"); // last: marks the run complete
+    if (!ctx.quiet)
+        std::cout << fmt::format(
+            "cut d = {} mm: Fc mean {:.0f} N, mean peak {:.0f} N ({} chips), Fn mean {:.0f} N; "
+            "groove {:.1f} mm2, specific energy {:.1f} MJ/m3; energy balance {:.1e}; "
+            "wall {:.1f} s\n",
+            d * 1e3, fs.cuttingMean, fs.cuttingPeak, fs.chips, fs.normalMean, groove.area * 1e6,
+            specificEnergy * 1e-6, rock.energy.balanceErrorRel(), wall);
+    return kOk;
+}
+
+} // namespace jetpick::driver
