@@ -45,9 +45,11 @@ int runJetpick(const std::string& args) {
 } // namespace
 
 TEST_CASE("a scene file sets values in file units and converts to SI", "[scene]") {
-    const SceneDesc s = parseSceneText("[rock]\nucs_MPa = 50\nvoxel_mm = 1.0\n[jet]\nmode = \"JCP\"\n"
-                                       "[output]\nvtk_snapshots = 3\nvdb = false\n",
-                                       "s.toml");
+    const SceneDesc s =
+        parseSceneText("[scene]\ntype = \"specimen\"\n[rock]\nucs_MPa = 50\nvoxel_mm = 1.0\n[jet]\n"
+                       "mode = \"JCP\"\n"
+                       "[output]\nvtk_snapshots = 3\nvdb = false\n",
+                       "s.toml");
     CHECK(s.rock.ucs == Approx(50e6));
     CHECK(s.rock.voxelSize == Approx(1e-3));
     CHECK(s.jet.mode == "JCP");
@@ -159,6 +161,7 @@ TEST_CASE("overrides: values, bare choices and their errors", "[scene][errors]")
 
 TEST_CASE("the resolved scene reads back to the same scene", "[scene]") {
     SceneDesc s;
+    s.type = "specimen"; // a jet mode is refused for a cut until the jet is built
     applyOverride(s, "rock.ucs_MPa=41.25", 1);
     applyOverride(s, "pick.speed_m_per_min=3", 2);
     applyOverride(s, "jet.mode=JRP", 3);
