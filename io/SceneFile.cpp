@@ -147,9 +147,11 @@ void checkRelations(const SceneDesc& s, const std::string& origin, const KeyLine
     }
     if (s.type == "cut") {
         if (s.pick.depth < 2.0 * s.rock.voxelSize)
-            fail("pick.depth_mm", "the cut must be at least two cells (rock.voxel_mm) deep to resolve the chip");
+            fail("pick.depth_mm",
+                 "the cut must be at least two cells (rock.voxel_mm) deep to resolve the chip");
         if (s.pick.depth > 0.5 * s.rock.blockHeight)
-            fail("pick.depth_mm", "the cut must be shallower than half the block height (rock.block_height_mm)");
+            fail("pick.depth_mm",
+                 "the cut must be shallower than half the block height (rock.block_height_mm)");
         if (s.jet.mode != "none")
             fail("jet.mode", "the water jet is not part of this build yet: only jet.mode = \"none\" runs");
         const double margin = s.rock.bandDepths * s.pick.depth;

@@ -293,7 +293,8 @@ std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vec
         return elasticEnergyDensity(r.material, s) * volume;
     };
     for (size_t e = 0; e < old.numCells; ++e)
-        if (old.status[e] == static_cast<uint8_t>(CellStatus::Active)) storedOld += cellStored(old, e, hourglassOld);
+        if (old.status[e] == static_cast<uint8_t>(CellStatus::Active))
+            storedOld += cellStored(old, e, hourglassOld);
     for (size_t e = 0; e < m->numCells; ++e) {
         const uint32_t o = old.index->cellIndex(m->topology.cellIjk[e]);
         if (o == kNoIndex || old.status[o] != static_cast<uint8_t>(CellStatus::Active)) continue;
