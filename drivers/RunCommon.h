@@ -31,6 +31,7 @@ inline json energyJson(const EnergyAccount& e) {
             {"dissipated_J", e.dissipated()},
             {"eroded_J", e.eroded},
             {"frozen_J", e.frozen},
+            {"boundary_springs_J", e.springs},
             {"balance_error_rel", e.balanceErrorRel()},
             {"plastic_and_crack_J", e.plasticCrack},
             {"bulk_viscosity_J", e.viscous},

@@ -96,3 +96,35 @@ TEST_CASE("fixed band: truncation faces and the rig floor are fixed", "[band]") 
     CHECK(rock->energy.kinetic == 0.0);
     CHECK_THROWS(applyBandBoundary(*rock, b, "sticky"));
 }
+
+TEST_CASE("viscous-spring band: springs hold a steady load without drift", "[band]") {
+    const CutBand b = cutBand(smallCut());
+    RockDesc rockDesc;
+    rockDesc.voxelSize = 1e-3;
+    auto rock =
+        buildRockModel(bandCells(b), rockMaterialFromScene(rockDesc, 1e-3), rockDynamicsFromScene(rockDesc));
+    const double R = 10e-3, G = rock->material.shear, h = 1e-3;
+    applyBandBoundary(*rock, b, "absorbing", R);
+    // Spring sums: alpha G A / R per face, alpha 4/3 normal and 2/3 tangential.
+    double k[3] = {0, 0, 0};
+    for (const Dashpot& d : rock->dashpots)
+        for (int i = 0; i < 3; ++i) k[i] += d.k[i];
+    const double ax = 20 * 15 * h * h, ay = 2 * 30 * 15 * h * h, az = 30 * 20 * h * h;
+    CHECK(k[2] == Approx(G / R * (4.0 / 3.0 * az + 2.0 / 3.0 * (ax + ay))).epsilon(1e-12));
+    // A steady downward load on the top: the rock settles where the springs carry it.
+    double load = 0;
+    for (size_t n = 0; n < rock->numNodes; ++n) {
+        const Ijk& p = rock->topology.nodeIjk[n];
+        if (p.k == 0 && p.i > 10 && p.i < 20 && std::abs(p.j) < 5) {
+            rock->nodeLoads.push_back({uint32_t(n), {0.0, 0.0, -20.0}});
+            load += 20.0;
+        }
+    }
+    for (int s = 0; s < 4000; ++s) rockStep(*rock);
+    double springForce = 0; // upwards: -k u summed
+    for (const Dashpot& d : rock->dashpots) springForce -= d.k[2] * rock->uz[d.node];
+    CHECK(springForce == Approx(load).epsilon(0.02));
+    updateEnergy(*rock);
+    CHECK(rock->energy.springs > 0);
+    CHECK(rock->energy.balanceErrorRel() < 1e-3);
+}

@@ -289,3 +289,41 @@ TEST_CASE("the vectorised node phase gives the index-table forces", "[solver][to
     }
     CHECK(worst < 1e-12);
 }
+
+TEST_CASE("rebuilding the rock carries its state and closes the energy balance", "[solver][energy][window]") {
+    auto stepped = [] {
+        auto m = violentBlock();
+        updateEnergy(*m);
+        return m;
+    };
+    auto a = stepped();
+    const double initialKinetic = a->energy.kinetic;
+    for (int s = 0; s < 150; ++s) rockStep(*a);
+    // Identity: same cells, the next steps are the same.
+    std::vector<Ijk> live;
+    for (size_t e = 0; e < a->numCells; ++e)
+        if (a->status[e] == uint8_t(CellStatus::Active)) live.push_back(a->topology.cellIjk[e]);
+    auto b = rebuildRockModel(*a, live);
+    b->velocityBoundaries = a->velocityBoundaries;
+    for (auto& vb : b->velocityBoundaries)
+        for (auto& n : vb.nodes) n = b->index->nodeIndex(a->topology.nodeIjk[n]);
+    b->dt = a->dt;
+    // Drop the cells with i < 4: their energy is frozen, the balance still closes.
+    std::vector<Ijk> fewer;
+    for (const Ijk& c : live)
+        if (c.i >= 4) fewer.push_back(c);
+    auto c = rebuildRockModel(*b, fewer);
+    c->dt = b->dt;
+    for (int s = 0; s < 150; ++s) {
+        rockStep(*c);
+    }
+    updateEnergy(*c);
+    EnergyAccount e = c->energy;
+    e.externalWork += initialKinetic;
+    CHECK(c->energy.frozen > 0);
+    CHECK(e.balanceErrorRel() < 2e-3);
+    updateEnergy(*b);
+    EnergyAccount eb = b->energy;
+    eb.externalWork += initialKinetic;
+    CHECK(eb.balanceErrorRel() < 2e-3);
+}

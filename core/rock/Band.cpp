@@ -31,7 +31,7 @@ std::vector<Ijk> bandCells(const CutBand& b) {
     return boxCells(b.lo, b.hi);
 }
 
-void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind) {
+void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind, double springDistance) {
     if (kind != "absorbing" && kind != "fixed") throw std::invalid_argument("rock boundary '" + kind + "'");
     m.velocityBoundaries.clear();
     m.dashpots.clear();
@@ -40,6 +40,7 @@ void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind) 
     const double rho = m.material.density * m.dynamics.massScaling;
     const double nu = m.material.poisson;
     const double cp = m.pWaveSpeed, cs = cp * std::sqrt((1.0 - 2.0 * nu) / (2.0 * (1.0 - nu)));
+    const double springPerArea = springDistance > 0 ? m.material.shear / springDistance : 0.0;
 
     // Which faces get which treatment.
     bool fixedFace[6] = {}, dashpotFace[6] = {};
@@ -57,7 +58,7 @@ void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind) 
         const Ijk& p = m.topology.nodeIjk[n];
         const int c[3] = {p.i, p.j, p.k};
         bool isFixed = false;
-        double coeff[3] = {0, 0, 0};
+        double coeff[3] = {0, 0, 0}, stiff[3] = {0, 0, 0};
         for (int axis = 0; axis < 3; ++axis)
             for (int side = 0; side < 2; ++side) {
                 const int f = 2 * axis + side;
@@ -73,12 +74,16 @@ void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind) 
                         touching += (q1 >= lo[a1] && q1 < hi[a1] && q2 >= lo[a2] && q2 < hi[a2]) ? 1 : 0;
                     }
                 const double area = touching * 0.25 * h * h;
-                for (int i = 0; i < 3; ++i) coeff[i] += rho * (i == axis ? cp : cs) * area;
+                for (int i = 0; i < 3; ++i) {
+                    coeff[i] += rho * (i == axis ? cp : cs) * area;
+                    stiff[i] += (i == axis ? 4.0 / 3.0 : 2.0 / 3.0) * springPerArea * area;
+                }
             }
         if (isFixed) {
             for (auto& g : fixed) g.nodes.push_back(static_cast<uint32_t>(n));
         } else if (coeff[0] + coeff[1] + coeff[2] > 0) {
-            m.dashpots.push_back({static_cast<uint32_t>(n), {coeff[0], coeff[1], coeff[2]}});
+            m.dashpots.push_back(
+                {static_cast<uint32_t>(n), {coeff[0], coeff[1], coeff[2]}, {stiff[0], stiff[1], stiff[2]}});
         }
     }
     for (auto& g : fixed)

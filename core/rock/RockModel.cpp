@@ -11,8 +11,9 @@ namespace jetpick {
 namespace {
 
 constexpr size_t kBlock = 512; // cells or nodes per reduction block (and per OpenMP work item)
-constexpr size_t kCellSums =
-    6; // per block: dissipation, viscous work, erosions, hourglass, ahead work, returns
+// Per block: dissipation, viscous work, erosions, hourglass, ahead work, returns, ahead work of the
+// cells marked for erosion.
+constexpr size_t kCellSums = 7;
 
 size_t numBlocks(size_t n) {
     return (n + kBlock - 1) / kBlock;
@@ -173,7 +174,7 @@ double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) {
 } // namespace
 
 double EnergyAccount::balanceErrorRel() const {
-    const double right = internal + kinetic + dissipated() + eroded + frozen;
+    const double right = internal + kinetic + dissipated() + eroded + frozen + springs;
     const double scale = std::max({std::abs(externalWork), std::abs(right), 1e-300});
     return std::abs(externalWork - right) / scale;
 }
@@ -315,8 +316,21 @@ std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vec
         kineticOld += 0.5 * old.nodeCellCount[n] * nodeShare *
                       (old.vx[n] * old.vx[n] + old.vy[n] * old.vy[n] + old.vz[n] * old.vz[n]);
     for (size_t n = 0; n < m->numNodes; ++n) {
-        const uint32_t o = old.index->nodeIndex(m->topology.nodeIjk[n]);
-        if (o == kNoIndex || old.nodeCellCount[o] == 0) continue;
+        const Ijk& p = m->topology.nodeIjk[n];
+        const uint32_t o = old.index->nodeIndex(p);
+        if (o == kNoIndex || old.nodeCellCount[o] == 0) {
+            for (int step = 1; step <= 64; ++step) {
+                uint32_t near = old.index->nodeIndex({p.i - step, p.j, p.k});
+                if (near == kNoIndex || old.nodeCellCount[near] == 0)
+                    near = old.index->nodeIndex({p.i + step, p.j, p.k});
+                if (near == kNoIndex || old.nodeCellCount[near] == 0) continue;
+                m->ux[n] = old.ux[near];
+                m->uy[n] = old.uy[near];
+                m->uz[n] = old.uz[near];
+                break;
+            }
+            continue;
+        }
         m->ux[n] = old.ux[o];
         m->uy[n] = old.uy[o];
         m->uz[n] = old.uz[o];
@@ -475,7 +489,7 @@ double boundaryPhase(RockModel& m) {
         b.reaction = reaction;
         m.energy.externalWork += work;
     }
-    double absorbed = 0.0;
+    double absorbed = 0.0, springWork = 0.0;
     for (const Dashpot& d : m.dashpots) {
         const int c = m.nodeCellCount[d.node];
         if (c == 0) continue;
@@ -485,15 +499,18 @@ double boundaryPhase(RockModel& m) {
         for (int i = 0; i < 3; ++i) {
             double& vi = v[i][d.node];
             const double vOld = vi - dt * f[i] / mass;
+            const double spring = -d.k[i] * (u[i][d.node] - dt * vi); // on u at step n
             const double a = 0.5 * d.c[i] * dt / mass;
-            const double vNew = (vOld * (1.0 - a) + dt * f[i] / mass) / (1.0 + a);
+            const double vNew = (vOld * (1.0 - a) + dt * (f[i] + spring) / mass) / (1.0 + a);
             u[i][d.node] += dt * (vNew - vi);
             kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
             vi = vNew;
             const double vMid = 0.5 * (vOld + vNew);
             absorbed += d.c[i] * vMid * vMid * dt;
+            springWork += spring * vMid * dt;
         }
     }
+    m.energy.springs -= springWork;
     m.energy.boundary += absorbed;
     double loadWork = 0.0;
     for (const NodeLoad& l : m.nodeLoads) {
@@ -695,7 +712,7 @@ void cellPhase(RockModel& m) {
     for (size_t b = 0; b < nb; ++b) {
         CellPassSums<lanes::VecD> laneSums;
         CellPassSums<double> sums;
-        double dissipated = 0, erosions = 0, returnWork = 0, returns = 0;
+        double dissipated = 0, erosions = 0, returnWork = 0, returns = 0, erodingWork = 0;
         for (size_t ri = blockRuns[b]; ri < blockRuns[b + 1]; ++ri) {
             const CellRun& run = runs[ri];
             const size_t nodeBase[4] = {run.nodeBase[0], run.nodeBase[1], run.nodeBase[2], run.nodeBase[3]};
@@ -734,6 +751,7 @@ void cellPhase(RockModel& m) {
                     if (c.crack[e] >= erodeCrack || c.epsP[e] >= erodePlastic) {
                         status[e] = 2; // erosion pending, handled in erosionPhase
                         erosions += 1;
+                        erodingWork += work;
                     }
                 }
             }
@@ -745,6 +763,7 @@ void cellPhase(RockModel& m) {
         out[3] = 0.5 * c.hgK * (lanes::sum(laneSums.hgEnergy) + sums.hgEnergy);
         out[4] = (lanes::sum(laneSums.aheadWork) + sums.aheadWork + returnWork) * volume;
         out[5] = returns;
+        out[6] = erodingWork * volume;
     }
 }
 
@@ -797,7 +816,7 @@ void rockStep(RockModel& m) {
     m.time += m.dt;
     ++m.step;
 
-    double kinetic = 0, dissipated = 0, viscous = 0, hourglass = 0, ahead = 0;
+    double kinetic = 0, dissipated = 0, viscous = 0, hourglass = 0, ahead = 0, erodedAhead = 0;
     for (double s : m.nodeBlockSums) kinetic += s;
     const size_t nb = m.cellBlockRuns.size() - 1;
     for (size_t b = 0; b < nb; ++b) {
@@ -807,7 +826,13 @@ void rockStep(RockModel& m) {
         hourglass += sums[3];
         ahead += sums[4];
         m.plasticReturns += static_cast<size_t>(sums[5]);
+        erodedAhead += sums[6];
     }
+    // An eroded cell's last stress is never seen by the node forces: its stored energy at the
+    // whole step is the elastic energy less that half step of work, and the work leaves the
+    // account of the work ahead.
+    m.energy.eroded -= erodedAhead;
+    ahead -= erodedAhead;
     m.hourglassEnergy = m.hourglassEnergyAhead;
     m.hourglassEnergyAhead = hourglass - removedHourglass;
     m.aheadWork = ahead;

@@ -58,10 +58,13 @@ struct VelocityBoundary {
     double reaction = 0.0; ///< total reaction force on the nodes at the last step, N
 };
 
-/// Viscous dashpot on a boundary node: force -c_i v_i per component, c in N s/m.
+/// Viscous-spring boundary on a node: force -c_i v_i - k_i u_i per component, c in N s/m, k in
+/// N/m. The dashpot absorbs waves; the spring stands for the static stiffness of the rock beyond
+/// the boundary (without it a block held only by dashpots drifts away under a steady load).
 struct Dashpot {
     uint32_t node;
     double c[3];
+    double k[3] = {0.0, 0.0, 0.0};
 };
 
 /// A force on a node during the next step (set before rockStep(), e.g. by the pick contact), N.
@@ -81,8 +84,9 @@ struct EnergyAccount {
     double boundary = 0;     ///< absorbed by the dashpots
     double eroded = 0;       ///< elastic + kinetic energy removed with eroded cells
     double frozen = 0;       ///< elastic + kinetic energy of cells that left a moving window
+    double springs = 0;      ///< stored in the boundary springs, now
     double dissipated() const { return plasticCrack + viscous + boundary; }
-    /// |W_ext - (internal + kinetic + dissipated + eroded + frozen)| over the larger side.
+    /// |W_ext - (internal + kinetic + dissipated + eroded + frozen + springs)| over the larger side.
     double balanceErrorRel() const;
 };
 
@@ -146,9 +150,10 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
                                           const RockDynamics& dynamics);
 
 /// A new rock over `cells` that carries on from `old`: the state of every cell and node present in
-/// both is copied (new ones start at rest and unstressed), the time, step, counters and energy
-/// accounts continue, and the stored and kinetic energy of what `old` had and the new rock lacks
-/// goes to energy.frozen. Eroded cells of `old` should not be in `cells`. Boundary conditions,
+/// both is copied (new cells start unstressed, new nodes at rest with the displacement of the
+/// nearest old node along x, so a new cell next to a displaced face starts without strain), the time, step,
+/// counters and energy accounts continue, and the stored and kinetic energy of what `old` had and the new
+/// rock lacks goes to energy.frozen. Eroded cells of `old` should not be in `cells`. Boundary conditions,
 /// loads and the time step are those of a fresh rock: the caller sets them again.
 std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vector<Ijk>& cells);
 

@@ -96,7 +96,7 @@ void CutSimulation::buildWindow(bool first) {
         ++mRebuilds;
     }
     mWindow = w;
-    applyBandBoundary(*mRock, w, mScene.rock.boundary);
+    applyBandBoundary(*mRock, w, mScene.rock.boundary, mScene.rock.bandDepths * mScene.pick.depth);
     const double k = contactStiffness(*mRock, mScene.pick.penaltyScale);
     mRock->dt *= contactTimeStepFactor(*mRock, k);
     if (!mContact) mContact = std::make_unique<PickContact>(mGeometry, k, mScene.pick.friction);
