@@ -161,7 +161,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
          {{"speed_m_per_s", cut.speed()},
           {"speed_up", scene.pick.speedUp},
           {"mass_scaling", scene.rock.massScaling},
-          {"kinetic_to_internal_max", cut.kineticToInternal()},
+          {"kinetic_to_internal", cut.kineticToInternal()},
           {"work_J", cut.pickWork()},
           {"penalty_stiffness_N_per_m", contactStiffness(rock, scene.pick.penaltyScale)}}},
         {"energy", energyJson(rock.energy)},

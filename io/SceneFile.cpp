@@ -1,5 +1,6 @@
 #include "SceneFile.h"
 
+#include "sim/Cut.h"
 #include "sim/ParamTable.h"
 
 #include <cmath>
@@ -146,18 +147,8 @@ void checkRelations(const SceneDesc& s, const std::string& origin, const KeyLine
         if (cells > 5.0e7) fail("rock.voxel_mm", "the specimen would need more than 5e7 cells");
     }
     if (s.type == "cut") {
-        if (s.pick.depth < 2.0 * s.rock.voxelSize)
-            fail("pick.depth_mm",
-                 "the cut must be at least two cells (rock.voxel_mm) deep to resolve the chip");
-        if (s.pick.depth > 0.5 * s.rock.blockHeight)
-            fail("pick.depth_mm",
-                 "the cut must be shallower than half the block height (rock.block_height_mm)");
-        if (s.jet.mode != "none")
-            fail("jet.mode", "the water jet is not part of this build yet: only jet.mode = \"none\" runs");
-        const double margin = s.rock.bandDepths * s.pick.depth;
-        const double window = (s.pick.windowAhead + s.pick.windowBehind + 4.0) * s.pick.depth;
-        const double cells = window * 2.0 * margin * (s.pick.depth + margin) / std::pow(s.rock.voxelSize, 3);
-        if (cells > 5.0e7) fail("rock.voxel_mm", "the cut's active window would need more than 5e7 cells");
+        const SceneProblem p = cutSceneProblem(s);
+        if (!p.key.empty()) fail(p.key, p.reason);
     }
     // The crack band needs a softening branch that does not snap back within one cell.
     const double elasticStrain = s.rock.tensileStrength / s.rock.youngsModulus;

@@ -18,15 +18,31 @@ std::string capture(const std::string& cmd) {
 }
 } // namespace
 
-TEST_CASE("every verification case passes on the study's rock", "[verify]") {
+namespace {
+void checkCases(const std::vector<std::string>& names) {
     const SceneDesc scene;
-    for (const auto& c : verificationCases()) {
-        for (const CheckResult& r : runVerification(c.name, scene)) {
+    for (const auto& name : names) {
+        for (const CheckResult& r : runVerification(name, scene)) {
             INFO(r.name << ": measured " << r.measured << " expected " << r.expected << " +- "
                         << r.tolerance);
             CHECK(r.passed);
         }
     }
+}
+} // namespace
+
+TEST_CASE("the rock verification cases pass on the study's rock", "[verify]") {
+    checkCases({"ucs", "tension", "wave", "patch"});
+}
+
+TEST_CASE("stiff and extreme pick cases complete or are refused (quick subset)", "[verify][stability]") {
+    checkCases({"stability-pick-penalty100", "stability-pick-depth0.5", "stability-pick-phi60"});
+}
+
+TEST_CASE("every verification case passes, pick-evans and all stability cases included", "[verify][slow]") {
+    std::vector<std::string> names;
+    for (const auto& c : verificationCases()) names.push_back(c.name);
+    checkCases(names);
 }
 
 TEST_CASE("an unknown verification case is refused", "[verify]") {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <unordered_set>
 
 namespace jetpick {
@@ -29,8 +30,38 @@ PickShape pickShapeFromScene(const PickDesc& p) {
     return s;
 }
 
+SceneProblem cutSceneProblem(const SceneDesc& s) {
+    const double h = s.rock.voxelSize, d = s.pick.depth;
+    if (d < 2.0 * h)
+        return {"pick.depth_mm",
+                "the cut must be at least two cells (rock.voxel_mm) deep to resolve the chip"};
+    if (d > 0.5 * s.rock.blockHeight)
+        return {"pick.depth_mm",
+                "the cut must be shallower than half the block height (rock.block_height_mm)"};
+    if (s.jet.mode != "none")
+        return {"jet.mode", "the water jet is not part of this build yet: only jet.mode = \"none\" runs"};
+    const double margin = s.rock.bandDepths * d;
+    const double window = (s.pick.windowAhead + s.pick.windowBehind + 4.0) * d;
+    const double cells = window * 2.0 * margin * (d + margin) / (h * h * h);
+    if (cells > 5.0e7) return {"rock.voxel_mm", "the cut's active window would need more than 5e7 cells"};
+    try {
+        PickGeometry g(pickShapeFromScene(s.pick));
+    } catch (const std::invalid_argument& e) {
+        return {"pick.carbide_diameter_mm", e.what()};
+    }
+    return {};
+}
+
+namespace {
+const SceneDesc& checkedCut(const SceneDesc& s) {
+    const SceneProblem p = cutSceneProblem(s);
+    if (!p.key.empty()) throw std::invalid_argument(p.key + ": " + p.reason);
+    return s;
+}
+} // namespace
+
 CutSimulation::CutSimulation(const SceneDesc& scene)
-    : mScene(scene), mGeometry(pickShapeFromScene(scene.pick)) {
+    : mScene(checkedCut(scene)), mGeometry(pickShapeFromScene(scene.pick)) {
     const RockDesc& r = scene.rock;
     const PickDesc& p = scene.pick;
     const double h = r.voxelSize, d = p.depth;
@@ -121,6 +152,7 @@ void CutSimulation::step() {
     const Vec3 velocity = {mSpeed, 0.0, 0.0};
     const Vec3 onPick = mContact->apply(m, tip(), velocity);
     rockStep(m);
+    mSmallestDt = std::min(mSmallestDt, m.dt);
     ++mStepsSinceRefresh;
     mElementSteps += double(m.numCells);
     const double fc = -onPick[0];
@@ -138,8 +170,8 @@ void CutSimulation::step() {
         mMaxCompressive = std::min(mMaxCompressive, compressive);
         if (mTravel > mEntryTravel + d) {
             updateEnergy(m);
-            if (m.energy.internal > 0)
-                mKineticRatio = std::max(mKineticRatio, m.energy.kinetic / m.energy.internal);
+            mKineticSum += m.energy.kinetic;
+            mInternalSum += m.energy.internal;
         }
     }
 }

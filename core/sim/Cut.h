@@ -23,6 +23,7 @@
 #include "sim/SceneDesc.h"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace jetpick {
@@ -36,8 +37,15 @@ struct ForceSample {
 /// Pick shape of a scene.
 PickShape pickShapeFromScene(const PickDesc& pick);
 
+/// Why a cut scene cannot run: the scene key at fault and the reason, or an empty key when it can.
+struct SceneProblem {
+    std::string key, reason;
+};
+SceneProblem cutSceneProblem(const SceneDesc& scene);
+
 class CutSimulation {
   public:
+    /// Throws std::invalid_argument naming the key when cutSceneProblem() finds one.
     explicit CutSimulation(const SceneDesc& scene);
 
     void step();
@@ -61,8 +69,10 @@ class CutSimulation {
     /// run, Pa.
     double maxTensile() const { return mMaxTensile; }
     double maxCompressive() const { return mMaxCompressive; }
-    /// Largest ratio of kinetic to internal energy seen after the entry, -.
-    double kineticToInternal() const { return mKineticRatio; }
+    /// Mean kinetic over mean internal energy, sampled after the entry, -.
+    double kineticToInternal() const { return mInternalSum > 0 ? mKineticSum / mInternalSum : 0.0; }
+    /// Smallest time step taken, s.
+    double smallestTimeStep() const { return mSmallestDt; }
     size_t windowRebuilds() const { return mRebuilds; }
     size_t largestWindowCells() const { return mLargestWindow; }
     /// Sum over steps of the active cells: the work the rock kernel did.
@@ -86,7 +96,7 @@ class CutSimulation {
     double mReach = 0;              ///< contact candidate distance, m
     size_t mStepsSinceRefresh = 0, mRefreshEvery = 1;
     double mPickWork = 0;
-    double mMaxTensile = 0, mMaxCompressive = 0, mKineticRatio = 0;
+    double mMaxTensile = 0, mMaxCompressive = 0, mKineticSum = 0, mInternalSum = 0, mSmallestDt = 1e300;
     size_t mRebuilds = 0, mLargestWindow = 0;
     double mElementSteps = 0;
     std::vector<Ijk> mFrozenRemoved; ///< eroded cells that left the window

@@ -26,7 +26,7 @@ struct RockDesc {
     double softeningPlasticStrain = 0.01; ///< equivalent plastic strain at residual cohesion, -
     double erosionDamage = 0.99;          ///< erode when tensile damage reaches this, -
     double erosionPlasticStrain = 0.2;    ///< erode when equivalent plastic strain reaches this, -
-    double voxelSize = 0.5e-3;            ///< cell edge, m
+    double voxelSize = 1.0e-3;            ///< cell edge, m (d / 10 for the default 10 mm cut)
     double hourglassCoefficient = 0.1;    ///< Flanagan-Belytschko stiffness coefficient, -
     double bulkViscosity = 0.06;          ///< linear bulk viscosity coefficient, -
     double massScaling = 1.0;             ///< density multiplier for the dynamics, -
@@ -36,7 +36,7 @@ struct RockDesc {
     double blockWidth = 0.400;            ///< along y, m
     double blockHeight = 0.200;           ///< along z, m
     /// Half-width and depth of the active band around the cut path, in cutting depths.
-    double bandDepths = 2.0;
+    double bandDepths = 3.0;
 };
 
 /// Pick: rigid cemented-carbide cone (DESIGN §1 and §2.2).
@@ -54,7 +54,7 @@ struct PickDesc {
     double bodyDiameter = 40.0e-3;    ///< m
     double friction = 0.2;            ///< pick-rock Coulomb coefficient, -
     double speed = 2.0 / 60.0;        ///< physical cutting speed, m/s (2 m/min)
-    double speedUp = 100.0;           ///< simulated speed / physical speed, -
+    double speedUp = 300.0;           ///< simulated speed / physical speed, - (10 m/s)
     double penaltyScale = 1.0;        ///< contact penalty stiffness multiplier, -
     double windowAhead = 3.0;         ///< active window ahead of the nose, in cutting depths
     double windowBehind = 1.5;        ///< active window behind the pick's rear at the rock, in depths

@@ -1,11 +1,14 @@
 #include "sim/Verification.h"
 
+#include "analysis/CutAnalysis.h"
 #include "rock/RockModel.h"
+#include "sim/Cut.h"
 #include "sim/Specimen.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 
@@ -208,14 +211,175 @@ std::vector<CheckResult> verifyPatch(const SceneDesc& scene) {
                   "boundary forces: sum f = 0 and sum x f = -sigma V")};
 }
 
+/// What a cut run gives the checks.
+struct CutOutcome {
+    bool completed = false;
+    std::string refused; ///< the reason, when the scene was refused
+    double peak = 0, mean = 0, specificEnergy = 0, balance = 0, smallestDt = 0;
+};
+
+CutOutcome runCutCase(const SceneDesc& scene) {
+    CutOutcome o;
+    const SceneProblem problem = cutSceneProblem(scene);
+    if (!problem.key.empty()) {
+        o.refused = problem.key + ": " + problem.reason;
+        return o;
+    }
+    CutSimulation cut(scene);
+    while (!cut.done()) cut.step();
+    RockModel& rock = const_cast<RockModel&>(cut.rock());
+    updateEnergy(rock);
+    const auto& h = cut.history();
+    const double d = scene.pick.depth, hv = scene.rock.voxelSize;
+    const double from = steadyStart(h, cut.entryTravel(), d), to = h.back().travel;
+    const ForceStatistics fs = forceStatistics(h, from, to, 0.5 * hv);
+    const double startX = cut.tip()[0] - to;
+    const GrooveProfile g = grooveProfile(cut.removedCells(), hv, startX + from, startX + to);
+    o.completed = true;
+    o.peak = fs.cuttingPeak;
+    o.mean = fs.cuttingMean;
+    o.specificEnergy = g.area > 0 ? fs.cuttingMean / g.area : 0.0;
+    o.balance = rock.energy.balanceErrorRel();
+    o.smallestDt = cut.smallestTimeStep();
+    return o;
+}
+
+/// Tip angle, rake angle: the pick of the scene.
+void pickAngles(const PickDesc& p, double& tipAngle, double& rake) {
+    tipAngle = 2.0 * p.coneHalfAngle * M_PI / 180.0;
+    rake = (90.0 - p.attackAngle - p.coneHalfAngle) * M_PI / 180.0;
+}
+
+/// Evans (1984) and Goktan & Gunes (2005) peak cutting forces, N (REFERENCE.md B).
+double evansForce(const SceneDesc& s, double d) {
+    double theta, rake;
+    pickAngles(s.pick, theta, rake);
+    const double st = s.rock.tensileStrength, sc = s.rock.ucs, c = std::cos(0.5 * theta);
+    return 16.0 * M_PI * st * st * d * d / (sc * c * c);
+}
+double goktanGunesForce(const SceneDesc& s, double d) {
+    double theta, rake;
+    pickAngles(s.pick, theta, rake);
+    const double a = 0.5 * theta + rake, sn = std::sin(a);
+    return 12.0 * M_PI * s.rock.tensileStrength * d * d * sn * sn / std::cos(a);
+}
+
+/// pick-evans: the pick alone at d = 5, 10, 15, 20 mm, voxel d / 8, travel 5 d.
+std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
+    std::vector<CheckResult> out;
+    const double depths[4] = {5e-3, 10e-3, 15e-3, 20e-3};
+    double logD[4], logF[4];
+    std::vector<CheckResult> energies;
+    for (int i = 0; i < 4; ++i) {
+        SceneDesc s = base;
+        s.type = "cut";
+        s.jet.mode = "none";
+        s.pick.depth = depths[i];
+        s.pick.travel = 5.0 * depths[i];
+        s.rock.voxelSize = depths[i] / 8.0;
+        const CutOutcome o = runCutCase(s);
+        const double lo = 0.5 * evansForce(s, depths[i]), hi = goktanGunesForce(s, depths[i]);
+        const std::string tag = std::to_string(int(std::lround(depths[i] * 1e3))) + "mm";
+        out.push_back(check(
+            "pick-evans.peak_" + tag, o.peak * 1e-3, 0.5 * (lo + hi) * 1e-3, 0.5 * (hi - lo) * 1e-3, "kN",
+            "mean peak cutting force between half Evans and Goktan & Gunes (voxel d/8, travel 5d" +
+                (o.completed ? ")" : ", " + o.refused + ")")));
+        energies.push_back(check("pick-evans.specific_energy_" + tag, o.specificEnergy * 1e-6, 14.0, 11.0,
+                                 "MJ/m^3",
+                                 "mean cutting force over the mean groove cross-section, 3..25 MJ/m^3"));
+        if (o.specificEnergy >= base.rock.ucs) energies.back().passed = false;
+        logD[i] = std::log(depths[i]);
+        logF[i] = std::log(std::max(o.peak, 1e-9));
+    }
+    // Least-squares slope of log F against log d.
+    double md = 0, mf = 0;
+    for (int i = 0; i < 4; ++i) {
+        md += logD[i] / 4;
+        mf += logF[i] / 4;
+    }
+    double num = 0, den = 0;
+    for (int i = 0; i < 4; ++i) {
+        num += (logD[i] - md) * (logF[i] - mf);
+        den += (logD[i] - md) * (logD[i] - md);
+    }
+    out.push_back(check("pick-evans.depth_exponent", num / den, 1.6, 0.6, "-",
+                        "slope of log(mean peak force) against log(depth), 1..2.2"));
+    out.insert(out.end(), energies.begin(), energies.end());
+    return out;
+}
+
+/// The stiff and extreme pick cases: a short cut at d = 4 mm with voxel d / 4 (d / 8 for the halved
+/// voxel), changed one way each. Each must complete without NaN with the energy balance within 5 %,
+/// or be refused up front with a reason.
+struct StabilityCase {
+    const char* name;
+    const char* what;
+    void (*apply)(SceneDesc&);
+};
+const StabilityCase kPickStability[] = {
+    {"stability-pick-penalty100", "contact penalty stiffness x 100",
+     [](SceneDesc& s) { s.pick.penaltyScale *= 100; }},
+    {"stability-pick-stiff-rock", "rock Young's modulus x 10",
+     [](SceneDesc& s) { s.rock.youngsModulus *= 10; }},
+    {"stability-pick-soft-rock", "rock Young's modulus / 10",
+     [](SceneDesc& s) { s.rock.youngsModulus /= 10; }},
+    {"stability-pick-depth0.5", "cutting depth 0.5 mm",
+     [](SceneDesc& s) {
+         s.pick.depth = 0.5e-3;
+         s.pick.travel = 2.0 * s.pick.depth;
+         s.rock.voxelSize = s.pick.depth / 4;
+     }},
+    {"stability-pick-depth40", "cutting depth 40 mm",
+     [](SceneDesc& s) {
+         s.pick.depth = 40e-3;
+         s.pick.travel = 2.0 * s.pick.depth;
+         s.rock.voxelSize = s.pick.depth / 4;
+     }},
+    {"stability-pick-phi0", "friction angle 0 deg", [](SceneDesc& s) { s.rock.frictionAngle = 0; }},
+    {"stability-pick-phi60", "friction angle 60 deg", [](SceneDesc& s) { s.rock.frictionAngle = 60; }},
+    {"stability-pick-voxel-half", "voxel size halved (d / 8)", [](SceneDesc& s) { s.rock.voxelSize /= 2; }},
+};
+
+const StabilityCase* findStability(const std::string& name) {
+    for (const auto& c : kPickStability)
+        if (name == c.name) return &c;
+    return nullptr;
+}
+
+std::vector<CheckResult> verifyPickStability(const SceneDesc& base, const StabilityCase& c) {
+    SceneDesc s = base;
+    s.type = "cut";
+    s.jet.mode = "none";
+    s.pick.depth = 4e-3;
+    s.pick.travel = 8e-3;
+    s.rock.voxelSize = 1e-3;
+    c.apply(s);
+    const CutOutcome o = runCutCase(s);
+    if (!o.completed) {
+        CheckResult r =
+            check(c.name, 0.0, 0.0, 0.05, "-", std::string(c.what) + ": refused up front: " + o.refused);
+        return {r};
+    }
+    char detail[256];
+    std::snprintf(detail, sizeof detail,
+                  "%s: completed, energy balance error; smallest dt %.3g s, Fc mean %.0f N", c.what,
+                  o.smallestDt, o.mean);
+    return {check(c.name, o.balance, 0.0, 0.05, "-", detail)};
+}
+
 } // namespace
 
 std::vector<VerificationCase> verificationCases() {
-    return {
+    std::vector<VerificationCase> cases = {
         {"ucs", "uniaxial compression of a voxel prism: peak = UCS +- 3 %"},
         {"tension", "uniaxial tension: peak = sigma_t +- 3 %, crack energy = G_f +- 10 % at 0.5 and 1 mm"},
         {"wave", "P-wave arrival along a laterally constrained bar: 3838 m/s +- 2 %"},
-        {"patch", "uniform strain on an irregular active set is reproduced to round-off"}};
+        {"patch", "uniform strain on an irregular active set is reproduced to round-off"},
+        {"pick-evans", "pick alone at d = 5..20 mm: mean peak force in the Evans / Goktan & Gunes band, "
+                       "depth exponent 1..2.2, specific energy 3..25 MJ/m^3 (minutes)"}};
+    for (const auto& c : kPickStability)
+        cases.push_back({c.name, std::string(c.what) + ": completes or is refused"});
+    return cases;
 }
 
 std::vector<CheckResult> runVerification(const std::string& name, const SceneDesc& scene) {
@@ -229,6 +393,10 @@ std::vector<CheckResult> runVerification(const std::string& name, const SceneDes
         out = verifyWave(scene);
     else if (name == "patch")
         out = verifyPatch(scene);
+    else if (name == "pick-evans")
+        out = verifyPickEvans(scene);
+    else if (const StabilityCase* c = findStability(name))
+        out = verifyPickStability(scene, *c);
     else
         throw std::invalid_argument("unknown verification case '" + name + "'");
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
