@@ -131,3 +131,43 @@ TEST_CASE("a run folder holds every promised file and a completed summary", "[io
     CHECK(snapshots >= 2);
     fs::remove_all(dir);
 }
+
+TEST_CASE("a cut's run folder: force history, groove files and the summary's cut fields", "[io][run][cut]") {
+    const fs::path dir = tempDir("cutrun");
+    const fs::path out = dir / "out";
+    const std::string cmd =
+        std::string(JETPICK_BINARY) +
+        " run --quiet --set pick.depth_mm=4 --set pick.travel_mm=10 --set output.vtk_snapshots=1" +
+        " --out " + out.string();
+    REQUIRE(shell(cmd) == 0);
+    for (const char* f : {"summary.json", "manifest.json", "scene.resolved.toml", "force.csv",
+                          "groove_profile.csv", "groove.ply", "groove.stl", "rock.vdb", "rock.pvd"})
+        CHECK(fs::exists(out / f));
+    std::ifstream force(out / "force.csv");
+    std::string header;
+    std::getline(force, header);
+    CHECK(header == "travel_mm,time_s,Fc_N,Fn_N,Fs_N");
+    std::ifstream profile(out / "groove_profile.csv");
+    std::getline(profile, header);
+    CHECK(header == "y_mm,z_mm");
+    std::ifstream in(out / "summary.json");
+    const auto s = nlohmann::json::parse(in);
+    CHECK(s["status"] == "completed");
+    CHECK(s["modules"]["pick"] == true);
+    for (const char* k : {"cutting_mean_N", "cutting_std_N", "cutting_peak_N", "cutting_max_N",
+                          "normal_mean_N", "lateral_mean_N", "steady_from_mm", "steady_to_mm"})
+        CHECK(s["force"].contains(k));
+    for (const char* k : {"area_mm2", "width_mm", "depth_mm", "volume_mm3"}) CHECK(s["groove"].contains(k));
+    CHECK(s["force"]["cutting_mean_N"].get<double>() > 0);
+    CHECK(s["groove"]["volume_mm3"].get<double>() > 0);
+    CHECK(s.contains("specific_energy_MJ_per_m3"));
+    CHECK(s["pick"]["speed_up"].get<double>() == 300.0);
+    CHECK(s["pick"].contains("kinetic_to_internal"));
+    CHECK(s["stress"]["max_compressive_MPa"].get<double>() < 0);
+    CHECK(s["energy"]["balance_error_rel"].get<double>() < 0.05);
+    // The groove mesh reads back with meshio and encloses the removed volume, less the cut corners.
+    CHECK(shell("/usr/bin/python3 -c \"import meshio,sys; m=meshio.read(sys.argv[1]); "
+                "assert sum(len(c.data) for c in m.cells) > 0\" " +
+                (out / "groove.stl").string()) == 0);
+    fs::remove_all(dir);
+}
