@@ -459,26 +459,43 @@ void nodePhase(RockModel& m) {
     }
 }
 
+/// Saves the half-step velocities of every node with a boundary condition or a load, in the order
+/// boundaryPhase() visits them: from v(n - 1/2) and the node phase's v(n + 1/2) it knows the internal
+/// force without gathering it again.
+void saveBoundaryVelocities(RockModel& m) {
+    std::vector<double>& old = m.boundaryScratch;
+    old.clear();
+    auto save = [&](uint32_t n) {
+        old.push_back(m.vx[n]);
+        old.push_back(m.vy[n]);
+        old.push_back(m.vz[n]);
+    };
+    for (const VelocityBoundary& b : m.velocityBoundaries)
+        for (uint32_t n : b.nodes) save(n);
+    for (const Dashpot& d : m.dashpots) save(d.node);
+    for (const NodeLoad& l : m.nodeLoads) save(l.node);
+}
+
 /// Returns the change of the whole-step kinetic energy caused by the boundary conditions.
 double boundaryPhase(RockModel& m) {
-    const GatherView g = gatherView(m);
     double kineticFix = 0.0;
     const double dt = m.dt, nodeShare = m.cellMass / 8.0;
     double* u[3] = {m.ux.data(), m.uy.data(), m.uz.data()};
     double* v[3] = {m.vx.data(), m.vy.data(), m.vz.data()};
+    const double* saved = m.boundaryScratch.data();
     for (VelocityBoundary& b : m.velocityBoundaries) {
         const double ramp = b.rampTime > 0 ? std::min((m.time + dt) / b.rampTime, 1.0) : 1.0;
         const double vNew = b.velocity * ramp;
         double reaction = 0.0, work = 0.0;
         for (uint32_t n : b.nodes) {
+            const double* vOld3 = saved;
+            saved += 3;
             const int c = m.nodeCellCount[n];
             if (c == 0) continue;
-            double f[3];
-            gatherNode(g, n, f[0], f[1], f[2]);
             const double mass = c * nodeShare;
-            const double fi = f[b.component];
             double& vi = v[b.component][n];
-            const double vOld = vi - dt * fi / mass;
+            const double vOld = vOld3[b.component];
+            const double fi = mass * (vi - vOld) / dt; // the internal force of the node phase
             const double r = mass * (vNew - vOld) / dt - fi;
             u[b.component][n] += dt * (vNew - vi);
             kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
@@ -491,17 +508,18 @@ double boundaryPhase(RockModel& m) {
     }
     double absorbed = 0.0, springWork = 0.0;
     for (const Dashpot& d : m.dashpots) {
+        const double* vOld3 = saved;
+        saved += 3;
         const int c = m.nodeCellCount[d.node];
         if (c == 0) continue;
-        double f[3];
-        gatherNode(g, d.node, f[0], f[1], f[2]);
         const double mass = c * nodeShare;
         for (int i = 0; i < 3; ++i) {
             double& vi = v[i][d.node];
-            const double vOld = vi - dt * f[i] / mass;
+            const double vOld = vOld3[i];
+            const double fDt = vi - vOld;                             // dt f / m of the node phase
             const double spring = -d.k[i] * (u[i][d.node] - dt * vi); // on u at step n
             const double a = 0.5 * d.c[i] * dt / mass;
-            const double vNew = (vOld * (1.0 - a) + dt * (f[i] + spring) / mass) / (1.0 + a);
+            const double vNew = (vOld * (1.0 - a) + fDt + dt * spring / mass) / (1.0 + a);
             u[i][d.node] += dt * (vNew - vi);
             kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
             vi = vNew;
@@ -514,14 +532,14 @@ double boundaryPhase(RockModel& m) {
     m.energy.boundary += absorbed;
     double loadWork = 0.0;
     for (const NodeLoad& l : m.nodeLoads) {
+        const double* vOld3 = saved;
+        saved += 3;
         const int c = m.nodeCellCount[l.node];
         if (c == 0) continue;
-        double f[3];
-        gatherNode(g, l.node, f[0], f[1], f[2]);
         const double mass = c * nodeShare;
         for (int i = 0; i < 3; ++i) {
             double& vi = v[i][l.node];
-            const double vOld = vi - dt * f[i] / mass;
+            const double vOld = vOld3[i];
             const double vNew = vi + dt * l.f[i] / mass;
             u[i][l.node] += dt * (vNew - vi);
             kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
@@ -809,6 +827,7 @@ double erosionPhase(RockModel& m) {
 } // namespace
 
 void rockStep(RockModel& m) {
+    saveBoundaryVelocities(m);
     nodePhase(m);
     const double kineticFix = boundaryPhase(m);
     cellPhase(m);

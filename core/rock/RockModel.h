@@ -143,6 +143,7 @@ struct RockModel {
     std::vector<uint32_t> cellBlockRuns;     ///< block b: runs [b], [b + 1]
     std::vector<uint32_t> nodeBlockSegments; ///< block b: segments [b], [b + 1]
     std::vector<double> cellBlockSums, nodeBlockSums;
+    std::vector<double> boundaryScratch; ///< half-step velocities of the boundary and load nodes
 };
 
 /// Builds a rock over `cells` (voxel coordinates; cell (i,j,k) spans [i h, (i+1) h] etc.).
