@@ -264,7 +264,7 @@ double goktanGunesForce(const SceneDesc& s, double d) {
     return 12.0 * M_PI * s.rock.tensileStrength * d * d * sn * sn / std::cos(a);
 }
 
-/// pick-evans: the pick alone at d = 5, 10, 15, 20 mm, voxel d / 8, travel 5 d.
+/// pick-evans: the pick alone at d = 5, 10, 15, 20 mm, voxel d / 10, travel 5 d.
 std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
     std::vector<CheckResult> out;
     const double depths[4] = {5e-3, 10e-3, 15e-3, 20e-3};
@@ -276,13 +276,13 @@ std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
         s.jet.mode = "none";
         s.pick.depth = depths[i];
         s.pick.travel = 5.0 * depths[i];
-        s.rock.voxelSize = depths[i] / 8.0;
+        s.rock.voxelSize = depths[i] / 10.0;
         const CutOutcome o = runCutCase(s);
         const double lo = 0.5 * evansForce(s, depths[i]), hi = goktanGunesForce(s, depths[i]);
         const std::string tag = std::to_string(int(std::lround(depths[i] * 1e3))) + "mm";
         out.push_back(check(
             "pick-evans.peak_" + tag, o.peak * 1e-3, 0.5 * (lo + hi) * 1e-3, 0.5 * (hi - lo) * 1e-3, "kN",
-            "mean peak cutting force between half Evans and Goktan & Gunes (voxel d/8, travel 5d" +
+            "mean peak cutting force between half Evans and Goktan & Gunes (voxel d/10, travel 5d" +
                 (o.completed ? ")" : ", " + o.refused + ")")));
         energies.push_back(check("pick-evans.specific_energy_" + tag, o.specificEnergy * 1e-6, 14.0, 11.0,
                                  "MJ/m^3",
