@@ -91,7 +91,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
         writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n");
         return kNumerical;
     }
-    RockModel& rock = const_cast<RockModel&>(cut.rock());
+    RockModel& rock = cut.rock();
     updateEnergy(rock);
     if (snapshots > 0) snapshot();
     progress.finish(fmt::format("done, {} steps", rock.step));

@@ -93,7 +93,7 @@ TEST_CASE("a short cut: forces, groove, energy, moving window, threads", "[cut]"
     CHECK(a->largestWindowCells() < bandCells(a->band()).size());
     CHECK(!a->removedCells().empty());
     CHECK(a->pickWork() > 0);
-    RockModel& rock = const_cast<RockModel&>(a->rock());
+    RockModel& rock = a->rock();
     updateEnergy(rock);
     CHECK(rock.energy.balanceErrorRel() < 0.05);
     // Thread count does not change the result.

@@ -53,6 +53,7 @@ class CutSimulation {
     double progress() const; ///< in [0, 1]
 
     const RockModel& rock() const { return *mRock; }
+    RockModel& rock() { return *mRock; }
     const PickGeometry& pick() const { return mGeometry; }
     const std::vector<ForceSample>& history() const { return mHistory; }
 

@@ -227,7 +227,7 @@ CutOutcome runCutCase(const SceneDesc& scene) {
     }
     CutSimulation cut(scene);
     while (!cut.done()) cut.step();
-    RockModel& rock = const_cast<RockModel&>(cut.rock());
+    RockModel& rock = cut.rock();
     updateEnergy(rock);
     const auto& h = cut.history();
     const double d = scene.pick.depth, hv = scene.rock.voxelSize;
