@@ -264,7 +264,9 @@ double goktanGunesForce(const SceneDesc& s, double d) {
     return 12.0 * M_PI * s.rock.tensileStrength * d * d * sn * sn / std::cos(a);
 }
 
-/// pick-evans: the pick alone at d = 5, 10, 15, 20 mm, voxel d / 10, travel 5 d.
+/// pick-evans: the pick alone at d = 5, 10, 15, 20 mm, voxel min(d / 10, 1 mm), travel 4 d. The
+/// force converges slowly with the voxel, in absolute terms more than relative to d (see
+/// docs/decisions.md), so the voxel stops at 1 mm for the deeper cuts.
 std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
     std::vector<CheckResult> out;
     const double depths[4] = {5e-3, 10e-3, 15e-3, 20e-3};
@@ -275,15 +277,16 @@ std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
         s.type = "cut";
         s.jet.mode = "none";
         s.pick.depth = depths[i];
-        s.pick.travel = 5.0 * depths[i];
-        s.rock.voxelSize = depths[i] / 10.0;
+        s.pick.travel = 4.0 * depths[i];
+        s.rock.voxelSize = std::min(depths[i] / 10.0, 1e-3);
         const CutOutcome o = runCutCase(s);
         const double lo = 0.5 * evansForce(s, depths[i]), hi = goktanGunesForce(s, depths[i]);
         const std::string tag = std::to_string(int(std::lround(depths[i] * 1e3))) + "mm";
-        out.push_back(check(
-            "pick-evans.peak_" + tag, o.peak * 1e-3, 0.5 * (lo + hi) * 1e-3, 0.5 * (hi - lo) * 1e-3, "kN",
-            "mean peak cutting force between half Evans and Goktan & Gunes (voxel d/10, travel 5d" +
-                (o.completed ? ")" : ", " + o.refused + ")")));
+        out.push_back(check("pick-evans.peak_" + tag, o.peak * 1e-3, 0.5 * (lo + hi) * 1e-3,
+                            0.5 * (hi - lo) * 1e-3, "kN",
+                            "mean peak cutting force between half Evans and Goktan & Gunes (voxel min(d/10, "
+                            "1 mm), travel 4d" +
+                                (o.completed ? ")" : ", " + o.refused + ")")));
         energies.push_back(check("pick-evans.specific_energy_" + tag, o.specificEnergy * 1e-6, 14.0, 11.0,
                                  "MJ/m^3",
                                  "mean cutting force over the mean groove cross-section, 3..25 MJ/m^3"));
@@ -376,7 +379,7 @@ std::vector<VerificationCase> verificationCases() {
         {"wave", "P-wave arrival along a laterally constrained bar: 3838 m/s +- 2 %"},
         {"patch", "uniform strain on an irregular active set is reproduced to round-off"},
         {"pick-evans", "pick alone at d = 5..20 mm: mean peak force in the Evans / Goktan & Gunes band, "
-                       "depth exponent 1..2.2, specific energy 3..25 MJ/m^3 (minutes)"}};
+                       "depth exponent 1..2.2, specific energy 3..25 MJ/m^3 (about half an hour)"}};
     for (const auto& c : kPickStability)
         cases.push_back({c.name, std::string(c.what) + ": completes or is refused"});
     return cases;
