@@ -5,6 +5,7 @@
 #include "sim/SceneDesc.h"
 
 #include <chrono>
+#include <ctime>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -23,6 +24,16 @@ struct RunContext {
     json version;
     std::chrono::steady_clock::time_point wallStart;
 };
+
+/// UTC time as 2026-12-12T10:00:00Z.
+inline std::string isoTime(std::chrono::system_clock::time_point t) {
+    const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+    std::tm tm{};
+    gmtime_r(&tt, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
 
 inline json energyJson(const EnergyAccount& e) {
     return {{"external_work_J", e.externalWork},

@@ -13,12 +13,7 @@
 namespace jetpick::driver {
 
 void writeFinalManifest(RunContext& ctx) {
-    const std::time_t tt = std::time(nullptr);
-    std::tm tm{};
-    gmtime_r(&tt, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    ctx.manifest["end_time"] = buf;
+    ctx.manifest["end_time"] = isoTime(std::chrono::system_clock::now());
     writeTextAtomic(ctx.out + "/manifest.json", ctx.manifest.dump(2) + "\n");
 }
 
@@ -99,14 +94,11 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
     // Analysis: the steady part, its forces, the groove and the specific energy.
     const double d = scene.pick.depth, h = scene.rock.voxelSize;
     const auto& history = cut.history();
-    const double from = steadyStart(history, cut.entryTravel(), d);
-    const double to = history.empty() ? 0.0 : history.back().travel;
-    const ForceStatistics fs = forceStatistics(history, from, to, 0.5 * h);
-    const std::vector<Ijk> removed = cut.removedCells();
-    // Travel t puts the tip at x = start + t: the groove under the steady part.
-    const double startX = cut.tip()[0] - to;
-    const GrooveProfile groove = grooveProfile(removed, h, startX + from, startX + to);
-    const double specificEnergy = groove.area > 0 ? fs.cuttingMean / groove.area : 0.0; // J/m^3
+    const CutReport report = analyseCut(cut, d, h);
+    const ForceStatistics& fs = report.force;
+    const GrooveProfile& groove = report.groove;
+    const std::vector<Ijk>& removed = report.removed;
+    const double specificEnergy = report.specificEnergy; // J/m^3
 
     const auto t0 = std::chrono::steady_clock::now();
     writeTextAtomic(out + "/force.csv", forceCsv(history));
@@ -147,8 +139,8 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
           {"normal_mean_N", fs.normalMean},
           {"lateral_mean_N", fs.lateralMean},
           {"chips", fs.chips},
-          {"steady_from_mm", from * 1e3},
-          {"steady_to_mm", to * 1e3}}},
+          {"steady_from_mm", fs.steadyFrom * 1e3},
+          {"steady_to_mm", fs.steadyTo * 1e3}}},
         {"groove",
          {{"area_mm2", groove.area * 1e6},
           {"width_mm", groove.width * 1e3},

@@ -41,15 +41,6 @@ using namespace jetpick::driver;
 
 namespace {
 
-std::string isoTime(std::chrono::system_clock::time_point t) {
-    const std::time_t tt = std::chrono::system_clock::to_time_t(t);
-    std::tm tm{};
-    gmtime_r(&tt, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    return buf;
-}
-
 std::string defaultRunDir() {
     const std::time_t tt = std::time(nullptr);
     std::tm tm{};
