@@ -82,8 +82,10 @@ void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind, 
         if (isFixed) {
             for (auto& g : fixed) g.nodes.push_back(static_cast<uint32_t>(n));
         } else if (coeff[0] + coeff[1] + coeff[2] > 0) {
-            m.dashpots.push_back(
-                {static_cast<uint32_t>(n), {coeff[0], coeff[1], coeff[2]}, {stiff[0], stiff[1], stiff[2]}});
+            m.dashpots.push_back({static_cast<uint32_t>(n),
+                                  {coeff[0], coeff[1], coeff[2]},
+                                  {stiff[0], stiff[1], stiff[2]},
+                                  {m.ux[n], m.uy[n], m.uz[n]}});
         }
     }
     for (auto& g : fixed)

@@ -43,7 +43,8 @@ std::vector<Ijk> bandCells(const CutBand& band);
 /// rho c_s tangential, times the node's share of the face) on the truncation faces, "fixed" fixes
 /// their nodes. With `springDistance` R > 0 the absorbing faces also get the springs of a
 /// viscous-spring boundary (Liu et al. 2006): k = alpha G A / R with alpha = 4/3 normal and 2/3
-/// tangential, the static stiffness of the rock beyond a face at distance R from the load.
+/// tangential, the static stiffness of the rock beyond a face at distance R from the load. A spring
+/// starts unloaded at the node's current displacement.
 /// A bottom that is the real block's bottom is fixed (the block rests on the rig).
 /// Replaces any boundary conditions set before.
 void applyBandBoundary(RockModel& rock, const CutBand& band, const std::string& kind,

@@ -516,8 +516,8 @@ double boundaryPhase(RockModel& m) {
         for (int i = 0; i < 3; ++i) {
             double& vi = v[i][d.node];
             const double vOld = vOld3[i];
-            const double fDt = vi - vOld;                             // dt f / m of the node phase
-            const double spring = -d.k[i] * (u[i][d.node] - dt * vi); // on u at step n
+            const double fDt = vi - vOld; // dt f / m of the node phase
+            const double spring = -d.k[i] * (u[i][d.node] - dt * vi - d.rest[i]); // on u at step n
             const double a = 0.5 * d.c[i] * dt / mass;
             const double vNew = (vOld * (1.0 - a) + fDt + dt * spring / mass) / (1.0 + a);
             u[i][d.node] += dt * (vNew - vi);

@@ -58,13 +58,15 @@ struct VelocityBoundary {
     double reaction = 0.0; ///< total reaction force on the nodes at the last step, N
 };
 
-/// Viscous-spring boundary on a node: force -c_i v_i - k_i u_i per component, c in N s/m, k in
-/// N/m. The dashpot absorbs waves; the spring stands for the static stiffness of the rock beyond
-/// the boundary (without it a block held only by dashpots drifts away under a steady load).
+/// Viscous-spring boundary on a node: force -c_i v_i - k_i (u_i - rest_i) per component, c in N s/m,
+/// k in N/m; rest is the displacement when the spring was attached (it starts unloaded). The dashpot absorbs
+/// waves; the spring stands for the static stiffness of the rock beyond the boundary (without it a block held
+/// only by dashpots drifts away under a steady load).
 struct Dashpot {
     uint32_t node;
     double c[3];
     double k[3] = {0.0, 0.0, 0.0};
+    double rest[3] = {0.0, 0.0, 0.0};
 };
 
 /// A force on a node during the next step (set before rockStep(), e.g. by the pick contact), N.

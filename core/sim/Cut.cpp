@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace jetpick {
@@ -119,15 +120,38 @@ void CutSimulation::buildWindow(bool first) {
               [](const Ijk& a, const Ijk& b) { return cellKey(a) < cellKey(b); });
     mFrozenRemoved.erase(std::unique(mFrozenRemoved.begin(), mFrozenRemoved.end()), mFrozenRemoved.end());
 
+    // Springs of the old boundary, by node: those still on a face keep their rest position; the
+    // stored energy of the others leaves with the window.
+    std::unordered_map<uint64_t, Dashpot> oldSprings;
+    if (!first)
+        for (const Dashpot& dp : mRock->dashpots) oldSprings[cellKey(mRock->topology.nodeIjk[dp.node])] = dp;
+    auto springEnergy = [](const RockModel& r, const Dashpot& dp) {
+        const double u[3] = {r.ux[dp.node], r.uy[dp.node], r.uz[dp.node]};
+        double e = 0;
+        for (int i = 0; i < 3; ++i) e += 0.5 * dp.k[i] * (u[i] - dp.rest[i]) * (u[i] - dp.rest[i]);
+        return e;
+    };
     if (first) {
         mRock =
             buildRockModel(cells, rockMaterialFromScene(mScene.rock, h), rockDynamicsFromScene(mScene.rock));
     } else {
+        double storedBefore = 0;
+        for (const Dashpot& dp : mRock->dashpots) storedBefore += springEnergy(*mRock, dp);
         mRock = rebuildRockModel(*mRock, cells);
         ++mRebuilds;
+        mRock->energy.springs -= storedBefore; // given back below for the springs that stay
+        mRock->energy.frozen += storedBefore;
     }
     mWindow = w;
     applyBandBoundary(*mRock, w, mScene.rock.boundary, mScene.rock.bandDepths * mScene.pick.depth);
+    for (Dashpot& dp : mRock->dashpots) {
+        const auto it = oldSprings.find(cellKey(mRock->topology.nodeIjk[dp.node]));
+        if (it == oldSprings.end()) continue;
+        for (int i = 0; i < 3; ++i) dp.rest[i] = it->second.rest[i];
+        const double stored = springEnergy(*mRock, dp);
+        mRock->energy.springs += stored;
+        mRock->energy.frozen -= stored;
+    }
     const double k = contactStiffness(*mRock, mScene.pick.penaltyScale);
     mRock->dt *= contactTimeStepFactor(*mRock, k);
     if (!mContact) mContact = std::make_unique<PickContact>(mGeometry, k, mScene.pick.friction);
