@@ -3,6 +3,7 @@ add_library(jetpick_core
   analysis/CutAnalysis.cpp
   coupling/JetCut.cpp
   coupling/JetLayout.cpp
+  coupling/PickWall.cpp
   coupling/RockWall.cpp
   pick/Contact.cpp
   pick/PickGeometry.cpp

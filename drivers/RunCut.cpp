@@ -24,22 +24,24 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 }
 
 std::string forceCsv(const std::vector<ForceSample>& history, bool jet) {
-    std::string s = jet ? "travel_mm,time_s,Fc_N,Fn_N,Fs_N,jet_Fz_N\n" : "travel_mm,time_s,Fc_N,Fn_N,Fs_N\n";
-    s.reserve(history.size() * 68);
+    std::string s = jet ? "travel_mm,time_s,Fc_N,Fn_N,Fs_N,jet_Fz_N,jet_Fx_N,Fc_water_N\n"
+                        : "travel_mm,time_s,Fc_N,Fn_N,Fs_N\n";
+    s.reserve(history.size() * (jet ? 96 : 68));
     for (const ForceSample& f : history) {
         s += fmt::format("{:.6f},{:.9g},{:.6g},{:.6g},{:.6g}", f.travel * 1e3, f.time, f.fc, f.fn, f.fs);
-        s += jet ? fmt::format(",{:.6g}\n", f.jetFz) : std::string("\n");
+        s += jet ? fmt::format(",{:.6g},{:.6g},{:.6g}\n", f.jetFz, f.jetFx, f.fcWater) : std::string("\n");
     }
     return s;
 }
 
-/// Mean of the water's vertical force on the rock over [from, to] of travel, N (down negative).
-double meanJetForce(const std::vector<ForceSample>& history, double from, double to) {
+/// Mean of one member of the samples over [from, to] of travel.
+double meanOver(const std::vector<ForceSample>& history, double ForceSample::*member, double from,
+                double to) {
     double sum = 0;
     size_t n = 0;
     for (const ForceSample& f : history)
         if (f.travel >= from && f.travel <= to) {
-            sum += f.jetFz;
+            sum += f.*member;
             ++n;
         }
     return n ? sum / double(n) : 0.0;
@@ -205,17 +207,22 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
         {"version", ctx.version}};
     if (const JetCut* jet = cut.jet()) {
         const JetLayout& L = jet->layout();
-        summary["jet"] = {{"force_on_rock_mean_N", -meanJetForce(history, fs.steadyFrom, fs.steadyTo)},
-                          {"particles_max", jet->peakParticles()},
-                          {"particles_final", jet->fluid().particles().size()},
-                          {"wall_particles_final", jet->wallParticles()},
-                          {"water_steps", jet->waterSteps()},
-                          {"water_time_s", jet->waterTime()},
-                          {"coupling_rate", scene.jet.couplingRate},
-                          {"speed_m_per_s", L.speed},
-                          {"exit_from_tip_mm", {L.exit[0] * 1e3, L.exit[1] * 1e3, L.exit[2] * 1e3}},
-                          {"aim_from_tip_mm", {L.aim[0] * 1e3, L.aim[1] * 1e3, L.aim[2] * 1e3}},
-                          {"particle_spacing_mm", scene.water.particleSpacing * 1e3}};
+        summary["jet"] = {
+            {"force_on_rock_mean_N", -meanOver(history, &ForceSample::jetFz, fs.steadyFrom, fs.steadyTo)},
+            {"force_on_rock_x_mean_N", meanOver(history, &ForceSample::jetFx, fs.steadyFrom, fs.steadyTo)},
+            {"water_on_pick_Fc_mean_N", meanOver(history, &ForceSample::fcWater, fs.steadyFrom, fs.steadyTo)},
+            {"pick_wall_particles", jet->pickWallParticles()},
+            {"particles_in_pick_max", jet->particlesInPickMax()},
+            {"particles_max", jet->peakParticles()},
+            {"particles_final", jet->fluid().particles().size()},
+            {"wall_particles_final", jet->wallParticles()},
+            {"water_steps", jet->waterSteps()},
+            {"water_time_s", jet->waterTime()},
+            {"coupling_rate", scene.jet.couplingRate},
+            {"speed_m_per_s", L.speed},
+            {"exit_from_tip_mm", {L.exit[0] * 1e3, L.exit[1] * 1e3, L.exit[2] * 1e3}},
+            {"aim_from_tip_mm", {L.aim[0] * 1e3, L.aim[1] * 1e3, L.aim[2] * 1e3}},
+            {"particle_spacing_mm", scene.water.particleSpacing * 1e3}};
     }
     writeFinalManifest(ctx);
     writeTextAtomic(out + "/summary.json", summary.dump(2) + "\n"); // last: marks the run complete

@@ -1,5 +1,7 @@
 #include "coupling/JetCut.h"
 
+#include "sim/Cut.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -29,6 +31,16 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     nd.speed = mLayout.speed;
     mNozzle = std::make_unique<sph::Nozzle>(nd, scene.water.particleSpacing);
     mNozzle->prime(*mFluid);
+    mPickWall = PickWall(PickGeometry(pickShapeFromScene(scene.pick)), mLayout, waterRegion(),
+                         scene.water.particleSpacing, mFluid->kernel().support());
+}
+
+Box JetCut::waterRegion() const {
+    const Vec3& aim = mLayout.aim;
+    const Vec3& exit = mLayout.exit;
+    const double d = mScene.pick.depth;
+    return {{std::min(aim[0], 0.0) - kRegion, aim[1] - kRegion, -kRegion},
+            {std::max(aim[0], exit[0]) + kRegion, aim[1] + kRegion, std::max(exit[2], d) + 2e-3}};
 }
 
 void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {
@@ -49,6 +61,8 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         rebuildWall(rock, tip);
     else
         mWall.follow(rock, mFluid->wall());
+    const size_t pickFirst = mWall.size();
+    mPickWall.place(mFluid->wall(), pickFirst, tip, pickVelocity);
 
     // Water substeps over f of the rock step; the nozzle moves with the pick meanwhile.
     JetStepReport report;
@@ -65,6 +79,7 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         mNozzle->constrain(*mFluid);
         const double dt = std::min(mFluid->stableTimeStep(), remaining);
         mWall.accumulate(*mFluid, dt);
+        mPickWall.accumulate(*mFluid, pickFirst, dt);
         mFluid->advance(dt);
         mNozzle->emit(*mFluid, dt, pickVelocity);
         remaining -= dt;
@@ -84,19 +99,30 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
             p.z[i] += pickVelocity[2] * carry;
         }
         mNozzle->shift({pickVelocity[0] * carry, pickVelocity[1] * carry, pickVelocity[2] * carry});
+        // The carry, and the rock's and the pick's walls over the whole step (the pick's wall is
+        // placed once per rock step: it moves f dt |v|, a micrometre, during the substeps).
+        const double speed = std::sqrt(pickVelocity[0] * pickVelocity[0] + pickVelocity[1] * pickVelocity[1] +
+                                       pickVelocity[2] * pickVelocity[2]);
+        mFluid->moved(speed * carry, rock.dt);
     }
 
     // The load, appended to the pick's.
     std::vector<NodeLoad> loads;
     report.forceOnRock = mWall.loads(rock, duration, loads);
+    report.forceOnPick = mPickWall.meanForce(duration);
     addNodeLoads(rock, loads); // merged with the pick's: one load per node
 
     // The region of interest moves with the pick; water that leaves it is gone.
-    const Vec3 aim = plus(tip, mLayout.aim), exit = plus(tip, mLayout.exit);
-    const double d = mScene.pick.depth;
-    mFluid->removeOutside(
-        {std::min(aim[0], tip[0]) - kRegion, aim[1] - kRegion, -d - kRegion},
-        {std::max(aim[0], exit[0]) + kRegion, aim[1] + kRegion, std::max(exit[2], 0.0) + 2e-3});
+    const Box region = waterRegion();
+    mFluid->removeOutside(plus(tip, region.lo), plus(tip, region.hi));
+    if (mCalls++ % 16 == 0) {
+        const auto& p = mFluid->particles();
+        size_t inSteel = 0;
+        for (size_t i = 0; i < p.size(); ++i)
+            inSteel += mPickWall.inSteel({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]},
+                                         mScene.water.particleSpacing);
+        mInPickMax = std::max(mInPickMax, inSteel);
+    }
     report.particles = mFluid->particles().size();
     mPeak = std::max(mPeak, report.particles);
     return report;

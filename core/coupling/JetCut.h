@@ -15,11 +15,13 @@
 // there, is what matters; at every speed-up and coupling rate the rock sees the jet's full force.
 // What this leaves out (jet erosion that grows with time, pore pressure) is listed in the docs.
 //
-// The water sees the rock, not the pick: the pick is not a wall for the water.
+// The pick is a wall for the water as well (coupling/PickWall.h): the water's force on it is part
+// of the pick force. The nozzle's thrust is not: the pump, not the pick, accelerates the water.
 //
 // Units: SI.
 
 #include "coupling/JetLayout.h"
+#include "coupling/PickWall.h"
 #include "coupling/RockWall.h"
 #include "sph/Fluid.h"
 #include "sph/Nozzle.h"
@@ -31,6 +33,7 @@ namespace jetpick {
 
 struct JetStepReport {
     std::array<double, 3> forceOnRock{}; ///< mean force of the water on the rock over the step, N
+    std::array<double, 3> forceOnPick{}; ///< mean force of the water on the pick over the step, N
     size_t particles = 0, waterSteps = 0;
 };
 
@@ -48,21 +51,28 @@ class JetCut {
     const sph::WcsphFluid& fluid() const { return *mFluid; }
     size_t peakParticles() const { return mPeak; }
     size_t wallParticles() const { return mFluid->wall().size(); }
+    size_t pickWallParticles() const { return mPickWall.size(); }
+    /// The most water particles found deeper than one spacing inside the pick's steel (sampled
+    /// every 16 rock steps): water that went through the pick's wall.
+    size_t particlesInPickMax() const { return mInPickMax; }
     double waterTime() const { return mWaterTime; }
     size_t waterSteps() const { return mWaterSteps; }
 
   private:
     void rebuildWall(const RockModel& rock, const Vec3& tip);
+    /// The box where the water lives, relative to the tip: water outside it is removed.
+    Box waterRegion() const;
 
     SceneDesc mScene;
     JetLayout mLayout;
     std::unique_ptr<sph::WcsphFluid> mFluid;
     std::unique_ptr<sph::Nozzle> mNozzle;
     RockWall mWall;
+    PickWall mPickWall;
     double mRate = 1.0;
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;
-    size_t mPeak = 0, mWaterSteps = 0;
+    size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mCalls = 0;
     double mWaterTime = 0;
 };
 

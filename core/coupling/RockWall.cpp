@@ -90,7 +90,7 @@ void RockWall::follow(const RockModel& rock, sph::WallParticles& wall) const {
         cellMotion(rock, mCells[k], u, v);
         motion[k] = {u[0], u[1], u[2], v[0], v[1], v[2]};
     }
-    for (size_t p = 0; p < wall.size(); ++p) {
+    for (size_t p = 0; p < mSlot.size(); ++p) {
         const Ijk& c = rock.topology.cellIjk[wall.owner[p]];
         const auto& m = motion[mSlot[p]];
         wall.x[p] = c.i * h + mOffset[p][0] + m[0];
@@ -106,7 +106,8 @@ void RockWall::accumulate(const sph::WcsphFluid& fluid, double dt) {
     const auto& fx = fluid.wallForceX();
     const auto& fy = fluid.wallForceY();
     const auto& fz = fluid.wallForceZ();
-    for (size_t p = 0; p < mSlot.size(); ++p) {
+    for (const uint32_t p : fluid.activeWalls()) {
+        if (p >= mSlot.size()) continue; // not the rock's
         auto& j = mImpulse[mSlot[p]];
         j[0] += fx[p] * dt;
         j[1] += fy[p] * dt;

@@ -35,9 +35,10 @@ class RockWall {
     /// Wall particles for water of particle spacing `spacing` and kernel support `reach`, m.
     RockWall(double spacing, double reach) : mSpacing(spacing), mReach(reach) {}
 
-    /// Refills `wall` from the rock's live cells with a free face inside `region`.
+    /// Refills `wall` from the rock's live cells with a free face inside `region`; the rock's wall
+    /// particles are the first size() entries.
     void rebuild(const RockModel& rock, const Box& region, sph::WallParticles& wall);
-    /// Moves the wall particles with their cells (after a rock step).
+    /// Moves the rock's wall particles with their cells (after a rock step).
     void follow(const RockModel& rock, sph::WallParticles& wall) const;
 
     /// Adds the wall particles' forces (N) times dt (s) to the impulse per cell.
@@ -47,6 +48,7 @@ class RockWall {
     std::array<double, 3> loads(const RockModel& rock, double duration, std::vector<NodeLoad>& out);
 
     size_t cells() const { return mCells.size(); }
+    size_t size() const { return mSlot.size(); }
 
   private:
     double mSpacing, mReach;

@@ -199,10 +199,17 @@ void CutSimulation::step() {
     mSmallestDt = std::min(mSmallestDt, m.dt);
     ++mStepsSinceRefresh;
     mElementSteps += double(m.numCells);
-    const double fc = -onPick[0];
-    mPickWork += fc * mSpeed * m.dt;
+    // The pick force is the rock's contact force plus the water's push on the pick; the pick's
+    // work on the rock is the contact's alone.
+    const double fcContact = -onPick[0];
+    mPickWork += fcContact * mSpeed * m.dt;
     mTravel += mSpeed * m.dt;
-    mHistory.push_back({mTravel, m.time, fc, onPick[2], onPick[1], jet.forceOnRock[2]});
+    ForceSample sample{mTravel, m.time, fcContact - jet.forceOnPick[0], onPick[2] + jet.forceOnPick[2],
+                       onPick[1] + jet.forceOnPick[1]};
+    sample.jetFx = jet.forceOnRock[0];
+    sample.jetFz = jet.forceOnRock[2];
+    sample.fcWater = -jet.forceOnPick[0];
+    mHistory.push_back(sample);
 
     // Stresses and the kinetic share, sampled about a hundred times over the cut.
     const size_t every =

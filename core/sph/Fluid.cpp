@@ -27,6 +27,48 @@ WcsphFluid::WcsphFluid(const FluidParams& params) : mParams(params) {
     mKernel = Kernel(params.kernel, params.smoothingRatio * params.spacing);
     mMass = params.eos.rho0 * params.spacing * params.spacing * params.spacing;
     mMinDensity = 0.9 * params.eos.rho0;
+    mCullMargin = 0.25 * mKernel.support();
+}
+
+void WcsphFluid::cullWalls() {
+    const ParticleSet& p = mParticles;
+    const size_t n = p.size(), nw = mWall.size();
+    mActive.clear();
+    mCulledVersion = mWall.version;
+    mCulledSize = nw;
+    mDrift = 0.0;
+    mWallSpeed = 0.0;
+    for (size_t w = 0; w < nw; ++w)
+        mWallSpeed = std::max(mWallSpeed, std::sqrt(mWall.vx[w] * mWall.vx[w] + mWall.vy[w] * mWall.vy[w] +
+                                                    mWall.vz[w] * mWall.vz[w]));
+    if (n == 0 || nw == 0) return;
+    if (!mParams.wallCulling) {
+        for (size_t w = 0; w < nw; ++w) mActive.push_back(uint32_t(w));
+        return;
+    }
+    // The walls within support + margin of a water particle, exactly: a cell list of that edge.
+    const double reach = mKernel.support() + mCullMargin, reach2 = reach * reach;
+    CellList grid, walls;
+    grid.build(p.x.data(), p.y.data(), p.z.data(), n, reach);
+    walls.buildOnGrid(grid, mWall.x.data(), mWall.y.data(), mWall.z.data(), nw);
+    const std::vector<uint32_t>& order = grid.order();
+    std::vector<uint8_t> near(nw, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+    for (size_t k = 0; k < walls.order().size(); ++k) {
+        const size_t w = walls.order()[k];
+        bool found = false;
+        for (const auto& range : grid.neighbourRanges(walls.sortedCell()[k])) {
+            for (uint32_t f = range[0]; f < range[1] && !found; ++f) {
+                const size_t i = order[f];
+                const double dx = mWall.x[w] - p.x[i], dy = mWall.y[w] - p.y[i], dz = mWall.z[w] - p.z[i];
+                found = dx * dx + dy * dy + dz * dz <= reach2;
+            }
+            if (found) break;
+        }
+        near[w] = found;
+    }
+    for (size_t w = 0; w < nw; ++w)
+        if (near[w]) mActive.push_back(uint32_t(w));
 }
 
 namespace {
@@ -153,7 +195,17 @@ void WcsphFluid::computeRates() {
     mCells.build(p.x.data(), p.y.data(), p.z.data(), n, mKernel.support());
     p.permute(mCells.order(), mScratch);
     const std::vector<uint32_t>& fluidCell = mCells.sortedCell();
-    mWallCells.buildOnGrid(mCells, mWall.x.data(), mWall.y.data(), mWall.z.data(), mWall.size());
+    if (mWall.version != mCulledVersion || mWall.size() != mCulledSize || mDrift > mCullMargin) cullWalls();
+    const size_t na = mActive.size();
+    mActiveX.resize(na);
+    mActiveY.resize(na);
+    mActiveZ.resize(na);
+    for (size_t a = 0; a < na; ++a) {
+        mActiveX[a] = mWall.x[mActive[a]];
+        mActiveY[a] = mWall.y[mActive[a]];
+        mActiveZ[a] = mWall.z[mActive[a]];
+    }
+    mWallCells.buildOnGrid(mCells, mActiveX.data(), mActiveY.data(), mActiveZ.data(), na);
     const std::vector<uint32_t>& wallCell = mWallCells.sortedCell();
     const size_t nw = mWallCells.order().size();
 
@@ -181,7 +233,7 @@ void WcsphFluid::computeRates() {
     std::vector<uint8_t> wet(nw, 0); // any water within the support
 #pragma omp parallel for schedule(dynamic, 256)
     for (size_t w = 0; w < nw; ++w) {
-        const size_t o = mWallCells.order()[w];
+        const size_t o = mActive[mWallCells.order()[w]];
         double sumPW = 0, sumW = 0;
         for (const auto& range : mCells.neighbourRanges(wallCell[w]))
             for (uint32_t f = range[0]; f < range[1]; ++f) {
@@ -237,13 +289,15 @@ void WcsphFluid::computeRates() {
         Sums<VecD> v;
         pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mCells, wallCell[w], fluidNb, kWall, v)
                           : sumParticle<KernelKind::CubicSpline>(s, mCells, wallCell[w], fluidNb, kWall, v);
-        const size_t o = mWallCells.order()[w];
+        const size_t o = mActive[mWallCells.order()[w]];
         mWallFx[o] = k.mass * k.mass * lanes::sum(v.ax);
         mWallFy[o] = k.mass * k.mass * lanes::sum(v.ay);
         mWallFz[o] = k.mass * k.mass * lanes::sum(v.az);
         mWallP[o] = wallP[w];
     }
     mPairs = pairs;
+    mWallsInGrid = nw;
+    mWallsWet = size_t(std::count(wet.begin(), wet.end(), uint8_t(1)));
     if (!eos.needsEnergy()) std::fill(mDe.begin(), mDe.end(), 0.0);
 }
 
@@ -274,7 +328,8 @@ double WcsphFluid::stableTimeStep() const {
 void WcsphFluid::advance(double dt) {
     ParticleSet& p = mParticles;
     const size_t n = p.size();
-#pragma omp parallel for schedule(static)
+    double v2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : v2)
     for (size_t i = 0; i < n; ++i) {
         p.vx[i] += mAx[i] * dt;
         p.vy[i] += mAy[i] * dt;
@@ -282,11 +337,13 @@ void WcsphFluid::advance(double dt) {
         p.x[i] += p.vx[i] * dt;
         p.y[i] += p.vy[i] * dt;
         p.z[i] += p.vz[i] * dt;
+        v2 = std::max(v2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
         // Spray: below 0.9 rho0 the density stops falling (p is at the cavitation floor long
         // before; p/rho^2 would grow without bound and pull the spray into clumps).
         p.rho[i] = std::max(p.rho[i] + mDrho[i] * dt, mMinDensity);
         p.energy[i] += mDe[i] * dt;
     }
+    mDrift += (std::sqrt(v2) + mWallSpeed) * dt;
 }
 
 FluidTotals WcsphFluid::totals() const {

@@ -41,6 +41,7 @@
 #include "sph/Kernel.h"
 #include "sph/Particles.h"
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -50,13 +51,23 @@ namespace jetpick::sph {
 struct WallParticles {
     std::vector<double> x, y, z, vx, vy, vz;
     std::vector<uint32_t> owner; ///< who receives the particle's force (caller's numbering)
+    /// Changes whenever particles are added or removed (moving them in place does not change it).
+    uint64_t version = 0;
 
     size_t size() const { return x.size(); }
     void clear() {
         for (auto* f : {&x, &y, &z, &vx, &vy, &vz}) f->clear();
         owner.clear();
+        ++version;
+    }
+    /// Keeps the first n particles.
+    void truncate(size_t n) {
+        for (auto* f : {&x, &y, &z, &vx, &vy, &vz}) f->resize(std::min(n, f->size()));
+        owner.resize(std::min(n, owner.size()));
+        ++version;
     }
     void append(double px, double py, double pz, uint32_t who, double ux = 0, double uy = 0, double uz = 0) {
+        ++version;
         x.push_back(px);
         y.push_back(py);
         z.push_back(pz);
@@ -75,6 +86,10 @@ struct FluidParams {
     double beta = 0.0;   ///< artificial viscosity, quadratic term, -
     double delta = 0.1;  ///< delta-SPH diffusion coefficient, -
     double cfl = 0.2;    ///< time step factor, -
+    /// Only the wall particles near the water take part (activeWalls()); off: all of them. The
+    /// results are the same to round-off (the lanes the pairs fall into change), so this is a
+    /// switch for tests.
+    bool wallCulling = true;
     WaterEos eos;
 };
 
@@ -99,9 +114,19 @@ class WcsphFluid {
     ParticleSet& particles() { return mParticles; }
     const ParticleSet& particles() const { return mParticles; }
 
-    /// The walls; the caller may replace them between steps.
+    /// The walls; the caller may replace them between steps. Wall particles moved in place other
+    /// than at their velocity through advance() must be declared with moved().
     WallParticles& wall() { return mWall; }
     const WallParticles& wall() const { return mWall; }
+
+    /// Declares that, outside advance(), the water was moved by at most `distance` (m) and the
+    /// walls by at most their speed times `wallTime` (s) plus `distance`.
+    void moved(double distance, double wallTime) { mDrift += distance + mWallSpeed * wallTime; }
+
+    /// The wall particles that can meet the water until the next computeRates(): those within one
+    /// support plus a margin of a water particle when the list was drawn. Wall forces are zero
+    /// on the others.
+    const std::vector<uint32_t>& activeWalls() const { return mActive; }
 
     /// Sorts the particles by cell, evaluates the EOS and fills the rates below.
     void computeRates();
@@ -143,10 +168,18 @@ class WcsphFluid {
 
     FluidTotals totals() const;
 
+    /// Wall particles inside the water's cell grid at the last computeRates(), and those of them
+    /// with water within reach.
+    size_t wallsInGrid() const { return mWallsInGrid; }
+    size_t wallsWet() const { return mWallsWet; }
+
     /// Pair interactions evaluated by the last computeRates() (lanes included, masked or not).
     size_t pairsEvaluated() const { return mPairs; }
 
   private:
+    /// Redraws activeWalls() from the water's current positions.
+    void cullWalls();
+
     FluidParams mParams;
     Kernel mKernel;
     double mMass = 0;
@@ -178,11 +211,17 @@ class WcsphFluid {
     };
     Gathered mFluidG, mWallG;
     WallParticles mWall;
+    // Wall culling: the active list, the positions of its particles, and when to redraw it.
+    std::vector<uint32_t> mActive;
+    std::vector<double> mActiveX, mActiveY, mActiveZ;
+    uint64_t mCulledVersion = ~uint64_t(0);
+    size_t mCulledSize = 0;
+    double mDrift = 0, mCullMargin = 0, mWallSpeed = 0;
     CellList mWallCells;
     std::vector<double> mWallFx, mWallFy, mWallFz, mWallP;
     std::vector<double> mPressure, mAx, mAy, mAz, mDrho, mDe;
     double mMaxSound = 0;
-    size_t mPairs = 0;
+    size_t mPairs = 0, mWallsInGrid = 0, mWallsWet = 0;
 };
 
 } // namespace jetpick::sph
