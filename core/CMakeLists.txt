@@ -13,6 +13,7 @@ add_library(jetpick_core
   sim/Bench.cpp
   sim/JetPlate.cpp
   sim/Cut.cpp
+  sim/Fidelity.cpp
   sim/ParamTable.cpp
   sim/Specimen.cpp
   sim/Verification.cpp

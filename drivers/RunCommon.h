@@ -23,6 +23,7 @@ struct RunContext {
     json manifest;
     json version;
     std::chrono::steady_clock::time_point wallStart;
+    std::string fidelity = "custom"; ///< the preset's name, or "custom"
 };
 
 /// UTC time as 2026-12-12T10:00:00Z.

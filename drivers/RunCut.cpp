@@ -160,7 +160,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
         {"pressure_MPa", scene.jet.mode == "none" ? 0.0 : scene.jet.pressure * 1e-6},
         {"depth_mm", d * 1e3},
         {"distance_mm", scene.jet.distance * 1e3},
-        {"fidelity", "custom"},
+        {"fidelity", ctx.fidelity},
         {"force",
          {{"cutting_mean_N", fs.cuttingMean},
           {"cutting_std_N", fs.cuttingStd},
@@ -207,10 +207,28 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
         {"version", ctx.version}};
     if (const JetCut* jet = cut.jet()) {
         const JetLayout& L = jet->layout();
+        const double jx = meanOver(history, &ForceSample::jetFx, fs.steadyFrom, fs.steadyTo),
+                     jy = meanOver(history, &ForceSample::jetFy, fs.steadyFrom, fs.steadyTo),
+                     jz = meanOver(history, &ForceSample::jetFz, fs.steadyFrom, fs.steadyTo);
+        const Vec3& e = L.direction;
         summary["jet"] = {
-            {"force_on_rock_mean_N", -meanOver(history, &ForceSample::jetFz, fs.steadyFrom, fs.steadyTo)},
-            {"force_on_rock_x_mean_N", meanOver(history, &ForceSample::jetFx, fs.steadyFrom, fs.steadyTo)},
+            // The push along the jet's axis, and the mean force's components.
+            {"force_on_rock_mean_N", jx * e[0] + jy * e[1] + jz * e[2]},
+            {"force_on_rock_x_mean_N", jx},
+            {"force_on_rock_z_mean_N", jz},
             {"water_on_pick_Fc_mean_N", meanOver(history, &ForceSample::fcWater, fs.steadyFrom, fs.steadyTo)},
+            {"water_on_nozzle_mean_N",
+             [&] {
+                 std::array<double, 3> m{0, 0, 0};
+                 size_t k = 0;
+                 for (const ForceSample& f : history)
+                     if (f.travel >= fs.steadyFrom && f.travel <= fs.steadyTo) {
+                         for (size_t a = 0; a < 3; ++a) m[a] += f.nozzle[a];
+                         ++k;
+                     }
+                 for (auto& x : m) x /= double(std::max<size_t>(k, 1));
+                 return std::vector<double>{m[0], m[1], m[2]};
+             }()},
             {"pick_wall_particles", jet->pickWallParticles()},
             {"particles_in_pick_max", jet->particlesInPickMax()},
             {"particles_max", jet->peakParticles()},
@@ -220,6 +238,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             {"water_time_s", jet->waterTime()},
             {"coupling_rate", scene.jet.couplingRate},
             {"speed_m_per_s", L.speed},
+            {"exit_speed_mean_m_per_s", jet->meanExitSpeed()},
             {"exit_from_tip_mm", {L.exit[0] * 1e3, L.exit[1] * 1e3, L.exit[2] * 1e3}},
             {"aim_from_tip_mm", {L.aim[0] * 1e3, L.aim[1] * 1e3, L.aim[2] * 1e3}},
             {"particle_spacing_mm", scene.water.particleSpacing * 1e3}};

@@ -21,6 +21,7 @@
 #include "rock/RockModel.h"
 #include "sim/Bench.h"
 #include "sim/Cut.h"
+#include "sim/Fidelity.h"
 #include "sim/Specimen.h"
 #include "sim/Verification.h"
 
@@ -72,10 +73,23 @@ json libraryVersions() {
 }
 
 /// Reads the scene and applies the overrides; prints the message and returns false on bad input.
-bool loadScene(const std::string& path, const std::vector<std::string>& overrides, SceneDesc& scene) {
+/// A fidelity preset goes over the file and under the overrides: the overrides are applied, the
+/// preset set from the resulting depth, and the overrides applied again, so an explicit `--set`
+/// of a resolution knob wins.
+bool loadScene(const std::string& path, const std::vector<std::string>& overrides, SceneDesc& scene,
+               const std::string& fidelity = "") {
     try {
         scene = path.empty() ? SceneDesc{} : readSceneFile(path);
         for (size_t i = 0; i < overrides.size(); ++i) applyOverride(scene, overrides[i], int(i) + 1);
+        if (!fidelity.empty()) {
+            try {
+                applyFidelity(scene, fidelity);
+            } catch (const std::invalid_argument& e) {
+                std::cerr << "jetpick: --fidelity: " << e.what() << "\n";
+                return false;
+            }
+            for (size_t i = 0; i < overrides.size(); ++i) applyOverride(scene, overrides[i], int(i) + 1);
+        }
         validateScene(scene, path.empty() ? "--set" : path);
         return true;
     } catch (const InputError& e) {
@@ -102,13 +116,14 @@ struct RunOptions {
     std::string out;
     int threads = 0;
     bool quiet = false;
+    std::string fidelity;
     std::string commandLine;
 };
 
 int runCommand(const RunOptions& opt) {
     // 1. Scene: parse and check everything before anything is written.
     SceneDesc scene;
-    if (!loadScene(opt.scene, opt.overrides, scene)) return kBadInput;
+    if (!loadScene(opt.scene, opt.overrides, scene, opt.fidelity)) return kBadInput;
     if (!setThreads(opt.threads)) return kBadInput;
     const int threads = omp_get_max_threads();
     const std::string out = opt.out.empty() ? defaultRunDir() : opt.out;
@@ -125,6 +140,7 @@ int runCommand(const RunOptions& opt) {
                          {"command_line", opt.commandLine},
                          {"scene_file", opt.scene.empty() ? "(built-in default)" : opt.scene},
                          {"overrides", opt.overrides},
+                         {"fidelity", opt.fidelity.empty() ? "custom" : opt.fidelity},
                          {"version", versionJson()},
                          {"threads", threads},
                          {"libraries", libraryVersions()},
@@ -133,7 +149,13 @@ int runCommand(const RunOptions& opt) {
 
         // 3. Build the modules the scene names.
         if (scene.type == "cut") {
-            RunContext ctx{out, opt.quiet, threads, manifest, versionJson(), wallStart};
+            RunContext ctx{out,
+                           opt.quiet,
+                           threads,
+                           manifest,
+                           versionJson(),
+                           wallStart,
+                           opt.fidelity.empty() ? "custom" : opt.fidelity};
             return runCut(scene, ctx);
         }
         // A specimen: the rock only.
@@ -442,6 +464,8 @@ int main(int argc, char** argv) {
     runCmd->add_option("--out", run.out, "output folder (default runs/<timestamp>)");
     runCmd->add_option("--threads", run.threads, "OpenMP threads (0: all)");
     runCmd->add_flag("--quiet", run.quiet, "no progress output");
+    runCmd->add_option("--fidelity", run.fidelity,
+                       "resolution preset from the depth: fast, standard or fine (under --set)");
 
     std::vector<std::string> verifyNames, verifyOverrides;
     bool verifyList = false, verifyJson = false;

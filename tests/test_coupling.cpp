@@ -50,6 +50,40 @@ TEST_CASE("the wall is the sub-lattice within one support of the block's surface
     CHECK(belowCount == 5 * 5 * 2); // now on the surface: the two sub-layers within reach of its top
 }
 
+TEST_CASE("a support longer than a cell: the wall reaches into the cells below the surface", "[coupling]") {
+    // 0.5 mm cells, 0.25 mm water (support 0.6 mm): the wall is two cells deep.
+    const double h = 0.5e-3, dx = 0.25e-3, reach = 0.6e-3;
+    auto rock = block(6, 5, 5, h);
+    RockWall rw(dx, reach);
+    sph::WallParticles wall;
+    rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
+    size_t expected = 0;
+    for (int i = 0; i < 12; ++i)
+        for (int j = 0; j < 10; ++j)
+            for (int k = 0; k < 10; ++k) {
+                const double x = (i + 0.5) * dx, y = (j + 0.5) * dx, z = -(k + 0.5) * dx;
+                const double d = std::min({x, 3e-3 - x, y, 2.5e-3 - y, -z, z + 2.5e-3});
+                expected += d <= reach;
+            }
+    CHECK(wall.size() == expected);
+    // Erode a corner cell of the top: the points under its edges and its corner are at the
+    // Euclidean distance from it, not at a face's.
+    rock->status[rock->index->cellIndex({0, 0, -1})] = uint8_t(CellStatus::Eroded);
+    rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
+    size_t expectedAfter = 0;
+    for (int i = 0; i < 12; ++i)
+        for (int j = 0; j < 10; ++j)
+            for (int k = 0; k < 10; ++k) {
+                const double x = (i + 0.5) * dx, y = (j + 0.5) * dx, z = -(k + 0.5) * dx;
+                if (x < h && y < h && z > -h) continue; // in the eroded cell
+                double d = std::min({x, 3e-3 - x, y, 2.5e-3 - y, -z, z + 2.5e-3});
+                const double gx = std::max(0.0, x - h), gy = std::max(0.0, y - h), gz = std::max(0.0, -h - z);
+                d = std::min(d, std::sqrt(gx * gx + gy * gy + gz * gz));
+                expectedAfter += d <= reach;
+            }
+    CHECK(wall.size() == expectedAfter);
+}
+
 TEST_CASE("the water's force goes to the cells' nodes in equal parts and adds up", "[coupling]") {
     // A column of water at 100 m/s on a small block, one water step: the loads carry its force.
     SceneDesc s;

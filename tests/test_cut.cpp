@@ -13,6 +13,7 @@ namespace {
 /// A small, short cut that runs in a few seconds.
 SceneDesc smallCut() {
     SceneDesc s;
+    s.jet.mode = "none";
     s.pick.depth = 4e-3;
     s.pick.travel = 12e-3;
     s.rock.voxelSize = 1e-3;
@@ -106,6 +107,7 @@ TEST_CASE("a short cut: forces, groove, energy, moving window, threads", "[cut]"
 
 TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load on the rock", "[cut][jet]") {
     SceneDesc none;
+    none.jet.mode = "none";
     none.pick.depth = 4e-3;
     none.pick.travel = 1e-3;
     none.rock.voxelSize = 1e-3;

@@ -4,6 +4,7 @@
 #include "sim/Specimen.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -168,10 +169,10 @@ TEST_CASE("a run folder holds every promised file and a completed summary", "[io
 TEST_CASE("a cut's run folder: force history, groove files and the summary's cut fields", "[io][run][cut]") {
     const fs::path dir = tempDir("cutrun");
     const fs::path out = dir / "out";
-    const std::string cmd =
-        std::string(JETPICK_BINARY) +
-        " run --quiet --set pick.depth_mm=4 --set pick.travel_mm=10 --set output.vtk_snapshots=1" +
-        " --out " + out.string();
+    const std::string cmd = std::string(JETPICK_BINARY) +
+                            " run --quiet --set jet.mode=none --set pick.depth_mm=4 --set pick.travel_mm=10 "
+                            "--set output.vtk_snapshots=1" +
+                            " --out " + out.string();
     REQUIRE(shell(cmd) == 0);
     for (const char* f : {"summary.json", "manifest.json", "scene.resolved.toml", "force.csv",
                           "groove_profile.csv", "groove.ply", "groove.stl", "rock.vdb", "rock.pvd"})
@@ -202,5 +203,44 @@ TEST_CASE("a cut's run folder: force history, groove files and the summary's cut
     CHECK(shell("/usr/bin/python3 -c \"import meshio,sys; m=meshio.read(sys.argv[1]); "
                 "assert sum(len(c.data) for c in m.cells) > 0\" " +
                 (out / "groove.stl").string()) == 0);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("a jet cut's run folder: the jet's columns and block, particles in the series, a preset",
+          "[io][run][jet]") {
+    const fs::path dir = tempDir("jetrun");
+    const fs::path out = dir / "out";
+    // The built-in default is JCP; the preset sets the voxel from the depth, and --set wins over it.
+    const std::string cmd = std::string(JETPICK_BINARY) +
+                            " run --quiet --fidelity fast --set pick.depth_mm=8 --set pick.travel_mm=2" +
+                            " --set water.particle_spacing_mm=0.5 --set output.vtk_snapshots=1 --out " +
+                            out.string();
+    REQUIRE(shell(cmd) == 0);
+    std::ifstream force(out / "force.csv");
+    std::string header;
+    std::getline(force, header);
+    CHECK(header == "travel_mm,time_s,Fc_N,Fn_N,Fs_N,jet_Fz_N,jet_Fx_N,Fc_water_N");
+    std::ifstream in(out / "summary.json");
+    const auto s = nlohmann::json::parse(in);
+    CHECK(s["status"] == "completed");
+    CHECK(s["mode"] == "JCP");
+    CHECK(s["fidelity"] == "fast");
+    CHECK(s["modules"]["jet"] == true);
+    for (const char* k : {"force_on_rock_mean_N", "force_on_rock_x_mean_N", "force_on_rock_z_mean_N",
+                          "water_on_pick_Fc_mean_N"})
+        CHECK(std::isfinite(s["jet"][k].get<double>()));
+    // The jet is on from the start: its load shows in the history before the pick meets the rock.
+    double pushX = 0;
+    for (std::string line; std::getline(force, line);)
+        pushX = std::max(pushX, std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1)));
+    CHECK(pushX > 50.0);
+    CHECK(s["jet"]["particles_max"].get<size_t>() > 0);
+    CHECK(s["jet"]["particles_in_pick_max"].get<size_t>() == 0);
+    CHECK(s["jet"]["particle_spacing_mm"].get<double>() == Approx(0.5));
+    CHECK(shell("grep -q 'voxel_mm = 1.0' " + (out / "scene.resolved.toml").string()) == 0);
+    std::ifstream pvd(out / "rock.pvd");
+    std::stringstream text;
+    text << pvd.rdbuf();
+    CHECK(text.str().find("part=\"1\"") != std::string::npos);
     fs::remove_all(dir);
 }

@@ -2,6 +2,7 @@
 // exit codes and its promise to write nothing for bad input.
 #include "SceneFile.h"
 #include "TestSupport.h"
+#include "sim/Fidelity.h"
 #include "sim/ParamTable.h"
 
 #include <catch2/catch.hpp>
@@ -206,8 +207,43 @@ TEST_CASE("the CLI exits 2 on bad input and writes nothing", "[scene][cli]") {
     CHECK_FALSE(fs::exists(out));
     CHECK(runJetpick("run --threads -3 --out " + out.string()) == 2);
     CHECK_FALSE(fs::exists(out));
+    CHECK(runJetpick("run --fidelity sloppy --out " + out.string()) == 2);
+    CHECK_FALSE(fs::exists(out));
     CHECK(runJetpick("run --no-such-flag") == 2);
     CHECK(runJetpick("verify no-such-case") == 2);
     CHECK(runJetpick("scene --print-defaults") == 0);
     fs::remove_all(dir);
+}
+
+TEST_CASE("fidelity presets set the resolution from the depth and the jet radius", "[scene][fidelity]") {
+    SceneDesc s;
+    s.pick.depth = 10e-3;
+    applyFidelity(s, "fast");
+    CHECK(s.rock.voxelSize == Approx(1.25e-3));
+    CHECK(s.water.particleSpacing == Approx(0.25e-3)); // R / 4 is below voxel / 5
+    CHECK(s.pick.speedUp == 300.0);
+    applyFidelity(s, "standard"); // the built-in default scene
+    const SceneDesc defaults;
+    CHECK(s.rock.voxelSize == Approx(defaults.rock.voxelSize));
+    CHECK(s.water.particleSpacing == Approx(defaults.water.particleSpacing));
+    CHECK(s.pick.speedUp == defaults.pick.speedUp);
+    CHECK(s.jet.couplingRate == defaults.jet.couplingRate);
+    s.pick.depth = 5e-3;
+    applyFidelity(s, "fine");
+    CHECK(s.rock.voxelSize == Approx(5e-3 / 16));
+    CHECK(s.water.particleSpacing == Approx(5e-3 / 64)); // voxel / 4 is below R / 8
+    // Each level is finer than the one before it, at every depth.
+    for (double d : {5e-3, 10e-3, 20e-3}) {
+        double voxel = 1, spacing = 1;
+        for (const std::string& level : fidelityLevels()) {
+            s.pick.depth = d;
+            applyFidelity(s, level);
+            CHECK(s.rock.voxelSize < voxel);
+            CHECK(s.water.particleSpacing < spacing);
+            CHECK(s.water.particleSpacing <= 0.5 * s.rock.voxelSize); // what a cut scene requires
+            voxel = s.rock.voxelSize;
+            spacing = s.water.particleSpacing;
+        }
+    }
+    CHECK_THROWS_AS(applyFidelity(s, "sloppy"), std::invalid_argument);
 }

@@ -29,8 +29,10 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     nd.axis = mLayout.direction;
     nd.radius = mLayout.radius;
     nd.speed = mLayout.speed;
+    nd.pumpPressure = scene.jet.pressure;
     mNozzle = std::make_unique<sph::Nozzle>(nd, scene.water.particleSpacing);
     mNozzle->prime(*mFluid);
+    mBackPressureTime = 4.0 * mLayout.radius / mFluid->params().eos.c;
     mPickWall = PickWall(PickGeometry(pickShapeFromScene(scene.pick)), mLayout, waterRegion(),
                          scene.water.particleSpacing, mFluid->kernel().support());
 }
@@ -68,6 +70,7 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
     JetStepReport report;
     const double budget = mRate * rock.dt;
     double remaining = budget, duration = 0;
+    std::array<double, 3> nozzleImpulse{0.0, 0.0, 0.0};
     while (remaining > 0.0) {
         try {
             mFluid->computeRates();
@@ -76,8 +79,15 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
                                      " particles: " + e.what(),
                                  rock.step, rock.time);
         }
-        mNozzle->constrain(*mFluid);
+        const std::array<double, 3> held = mNozzle->constrain(*mFluid);
         const double dt = std::min(mFluid->stableTimeStep(), remaining);
+        for (size_t a = 0; a < 3; ++a) nozzleImpulse[a] += held[a] * dt;
+        // The pump cannot push against more than its pressure: the exit speed follows the back
+        // pressure, relaxed over the time sound takes to cross the jet twice.
+        mBackPressure +=
+            (mNozzle->backPressure(held) - mBackPressure) * std::min(1.0, dt / mBackPressureTime);
+        mNozzle->throttle(mBackPressure);
+        mSpeedTime += mNozzle->speed() * dt;
         mWall.accumulate(*mFluid, dt);
         mPickWall.accumulate(*mFluid, pickFirst, dt);
         mFluid->advance(dt);
@@ -110,6 +120,7 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
     std::vector<NodeLoad> loads;
     report.forceOnRock = mWall.loads(rock, duration, loads);
     report.forceOnPick = mPickWall.meanForce(duration);
+    for (size_t a = 0; a < 3; ++a) report.forceOnNozzle[a] = nozzleImpulse[a] / duration;
     addNodeLoads(rock, loads); // merged with the pick's: one load per node
 
     // The region of interest moves with the pick; water that leaves it is gone.

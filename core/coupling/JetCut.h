@@ -32,8 +32,9 @@
 namespace jetpick {
 
 struct JetStepReport {
-    std::array<double, 3> forceOnRock{}; ///< mean force of the water on the rock over the step, N
-    std::array<double, 3> forceOnPick{}; ///< mean force of the water on the pick over the step, N
+    std::array<double, 3> forceOnRock{};   ///< mean force of the water on the rock over the step, N
+    std::array<double, 3> forceOnPick{};   ///< mean force of the water on the pick over the step, N
+    std::array<double, 3> forceOnNozzle{}; ///< mean force of the water on the nozzle's buffer, N
     size_t particles = 0, waterSteps = 0;
 };
 
@@ -56,6 +57,8 @@ class JetCut {
     /// every 16 rock steps): water that went through the pick's wall.
     size_t particlesInPickMax() const { return mInPickMax; }
     double waterTime() const { return mWaterTime; }
+    /// Mean exit speed over the water's time so far, m/s (below the free jet's under back pressure).
+    double meanExitSpeed() const { return mWaterTime > 0.0 ? mSpeedTime / mWaterTime : mLayout.speed; }
     size_t waterSteps() const { return mWaterSteps; }
 
   private:
@@ -74,6 +77,7 @@ class JetCut {
     double mWallTipX = -1e30;
     size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mCalls = 0;
     double mWaterTime = 0;
+    double mBackPressure = 0, mBackPressureTime = 1e-6, mSpeedTime = 0;
 };
 
 } // namespace jetpick

@@ -35,26 +35,30 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
     const double h = rock.dynamics.voxel;
     const int n = std::max(1, int(std::lround(h / mSpacing)));
     const double s = h / n;
+    // Cells within `reach` of a point of a cell lie within `layers` cells of it.
+    const int layers = std::max(1, int(std::ceil(mReach / h - 1e-9)));
     const auto live = [&](const Ijk& c) {
         const uint32_t idx = rock.index->cellIndex(c);
         return idx != kNoIndex && rock.status[idx] == uint8_t(CellStatus::Active);
     };
+    // Grow the region by a cell so that cells straddling its edge take part.
+    Box grown = region;
+    for (size_t a = 0; a < 3; ++a) {
+        grown.lo[a] -= h;
+        grown.hi[a] += h;
+    }
+    std::vector<std::array<int, 3>> dead; // offsets of the absent or eroded cells around a cell
     for (size_t e = 0; e < rock.numCells; ++e) {
         if (rock.status[e] != uint8_t(CellStatus::Active)) continue;
         const Ijk& c = rock.topology.cellIjk[e];
         const std::array<double, 3> centre{(c.i + 0.5) * h, (c.j + 0.5) * h, (c.k + 0.5) * h};
-        // Grow the region by a cell so that cells straddling its edge take part.
-        Box grown = region;
-        for (int a = 0; a < 3; ++a) {
-            grown.lo[size_t(a)] -= h;
-            grown.hi[size_t(a)] += h;
-        }
         if (!grown.contains(centre)) continue;
-        // Free faces: -x, +x, -y, +y, -z, +z.
-        const bool freeFace[6] = {!live({c.i - 1, c.j, c.k}), !live({c.i + 1, c.j, c.k}),
-                                  !live({c.i, c.j - 1, c.k}), !live({c.i, c.j + 1, c.k}),
-                                  !live({c.i, c.j, c.k - 1}), !live({c.i, c.j, c.k + 1})};
-        if (!std::any_of(freeFace, freeFace + 6, [](bool f) { return f; })) continue;
+        dead.clear();
+        for (int a = -layers; a <= layers; ++a)
+            for (int b = -layers; b <= layers; ++b)
+                for (int q = -layers; q <= layers; ++q)
+                    if ((a || b || q) && !live({c.i + a, c.j + b, c.k + q})) dead.push_back({a, b, q});
+        if (dead.empty()) continue;
         const uint32_t slot = uint32_t(mCells.size());
         bool any = false;
         double u[3], v[3];
@@ -63,14 +67,19 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
             for (int b = 0; b < n; ++b)
                 for (int q = 0; q < n; ++q) {
                     const double off[3] = {(a + 0.5) * s, (b + 0.5) * s, (q + 0.5) * s};
-                    // Distance to each free face of the cell.
-                    double nearest = 1e30;
-                    for (int f = 0; f < 6; ++f) {
-                        if (!freeFace[f]) continue;
-                        const int axis = f / 2;
-                        nearest = std::min(nearest, f % 2 ? h - off[axis] : off[axis]);
+                    // Distance to the nearest dead cell (the box [o h, (o + 1) h] per axis).
+                    double nearest2 = 1e300;
+                    for (const auto& o : dead) {
+                        double d2 = 0;
+                        for (int ax = 0; ax < 3; ++ax) {
+                            const double lo = o[size_t(ax)] * h, hi = lo + h;
+                            const double g =
+                                off[ax] < lo ? lo - off[ax] : (off[ax] > hi ? off[ax] - hi : 0.0);
+                            d2 += g * g;
+                        }
+                        nearest2 = std::min(nearest2, d2);
                     }
-                    if (nearest > mReach) continue;
+                    if (nearest2 > mReach * mReach) continue;
                     mOffset.push_back({off[0], off[1], off[2]});
                     mSlot.push_back(slot);
                     wall.append(c.i * h + off[0] + u[0], c.j * h + off[1] + u[1], c.k * h + off[2] + u[2],

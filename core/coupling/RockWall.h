@@ -2,10 +2,11 @@
 // The rock's exposed surface as a wall for the water, and the water's load on the rock (DESIGN
 // §2.3, jet-rock coupling).
 //
-// Wall particles fill the live cells that have a free face (a face whose neighbour cell is absent
-// or eroded) on a sub-lattice of the cell, n = round(h / dx) points a side, keeping the points
-// within `reach` (one kernel support) of a free face: the water then sees the solid one support
-// deep, as the Adami walls of sph/Fluid.h want. Only cells inside `region` take part. Each wall
+// Wall particles fill the live cells on a sub-lattice of the cell, n = round(h / dx) points a
+// side, keeping the points within `reach` (one kernel support) of the rock's surface: the nearest
+// absent or eroded cell, edges and corners included, searched ceil(reach / h) cells around. The
+// water then sees the solid one support deep, as the Adami walls of sph/Fluid.h want, also where
+// the support is longer than a cell. Only cells inside `region` take part. Each wall
 // particle belongs to its cell; it moves with the cell (mean displacement and velocity of the
 // cell's nodes). The water's force on a cell's particles goes to the cell's eight nodes in equal
 // parts, so what the water loses the rock gains, to round-off.

@@ -207,8 +207,10 @@ void CutSimulation::step() {
     ForceSample sample{mTravel, m.time, fcContact - jet.forceOnPick[0], onPick[2] + jet.forceOnPick[2],
                        onPick[1] + jet.forceOnPick[1]};
     sample.jetFx = jet.forceOnRock[0];
+    sample.jetFy = jet.forceOnRock[1];
     sample.jetFz = jet.forceOnRock[2];
     sample.fcWater = -jet.forceOnPick[0];
+    sample.nozzle = jet.forceOnNozzle;
     mHistory.push_back(sample);
 
     // Stresses and the kinetic share, sampled about a hundred times over the cut.

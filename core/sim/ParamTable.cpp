@@ -150,6 +150,8 @@ std::vector<ParamSpec> buildTable() {
         real("water.density_diffusion", "-", 1.0, 0.0, 1.0, incl, M(water.densityDiffusion),
              "delta-SPH density diffusion coefficient"),
         real("water.cfl", "-", 1.0, 0.01, 1.0, incl, M(water.cfl), "SPH time step factor"),
+        boolean("water.wall_culling", M(water.wallCulling),
+                "only wall particles near the water take part (same result to round-off, faster)"),
 
         choice("jet.mode", {"none", "JCP", "JFP", "JRP", "JSP"}, M(jet.mode),
                "jet placement: none, through the pick centre, front, rear, side"),

@@ -80,11 +80,12 @@ struct WaterDesc {
     double artificialViscosity = 0.05;  ///< Monaghan alpha, -
     double densityDiffusion = 0.1;      ///< delta-SPH coefficient, -
     double cfl = 0.2;                   ///< SPH time step factor, -
+    bool wallCulling = true;            ///< only the wall particles near the water take part
 };
 
 /// Water jet and its placement (DESIGN §1 table of modes).
 struct JetDesc {
-    std::string mode = "none";          ///< "none", "JCP", "JFP", "JRP", "JSP"
+    std::string mode = "JCP";           ///< "none", "JCP", "JFP", "JRP", "JSP"
     double pressure = 40.0e6;           ///< pump pressure, Pa
     double distance = 5.0e-3;           ///< jet-to-tip distance l, m
     double standoff = 5.0e-3;           ///< rock surface to nozzle exit along the jet, m

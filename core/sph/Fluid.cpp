@@ -17,6 +17,7 @@ FluidParams fluidParamsFromScene(const WaterDesc& w) {
     p.alpha = w.artificialViscosity;
     p.delta = w.densityDiffusion;
     p.cfl = w.cfl;
+    p.wallCulling = w.wallCulling;
     p.eos = WaterEos::fromDesc(w);
     return p;
 }

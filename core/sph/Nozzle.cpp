@@ -1,11 +1,12 @@
 #include "sph/Nozzle.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace jetpick::sph {
 
-Nozzle::Nozzle(const NozzleDesc& desc, double spacing) : mDesc(desc), mSpacing(spacing) {
+Nozzle::Nozzle(const NozzleDesc& desc, double spacing) : mDesc(desc), mSpacing(spacing), mSpeed(desc.speed) {
     auto& a = mDesc.axis;
     const double len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
     if (!(len > 0.0)) throw std::invalid_argument("nozzle: the jet axis is zero");
@@ -34,13 +35,22 @@ Nozzle::Nozzle(const NozzleDesc& desc, double spacing) : mDesc(desc), mSpacing(s
 }
 
 double Nozzle::massFlow(double rho0) const {
-    return rho0 * double(mDisc.size()) * mSpacing * mSpacing * mSpacing / mLayerSpacing * mDesc.speed;
+    return rho0 * double(mDisc.size()) * mSpacing * mSpacing * mSpacing / mLayerSpacing * mSpeed;
+}
+
+void Nozzle::throttle(double backPressure) {
+    mSpeed = mDesc.speed * std::sqrt(std::max(0.0, 1.0 - backPressure / mDesc.pumpPressure));
+}
+
+double Nozzle::backPressure(const std::array<double, 3>& force) const {
+    const auto& a = mDesc.axis;
+    return -(force[0] * a[0] + force[1] * a[1] + force[2] * a[2]) / (M_PI * mDesc.radius * mDesc.radius);
 }
 
 std::array<double, 3> Nozzle::jetVelocity() const {
     const auto& a = mDesc.axis;
-    return {mDesc.speed * a[0] + mFrameVelocity[0], mDesc.speed * a[1] + mFrameVelocity[1],
-            mDesc.speed * a[2] + mFrameVelocity[2]};
+    return {mSpeed * a[0] + mFrameVelocity[0], mSpeed * a[1] + mFrameVelocity[1],
+            mSpeed * a[2] + mFrameVelocity[2]};
 }
 
 void Nozzle::addLayer(WcsphFluid& fluid, double upstream) const {
@@ -72,19 +82,27 @@ bool Nozzle::inBuffer(double x, double y, double z) const {
     return cx * cx + cy * cy + cz * cz <= reach * reach;
 }
 
-void Nozzle::constrain(WcsphFluid& fluid) const {
+std::array<double, 3> Nozzle::constrain(WcsphFluid& fluid) const {
     const ParticleSet& p = fluid.particles();
-    const double rho0 = fluid.params().eos.rho0;
+    const double rho0 = fluid.params().eos.rho0, m = fluid.mass();
     const std::array<double, 3> v = jetVelocity();
+    std::array<double, 3> force{0.0, 0.0, 0.0};
     for (size_t i = 0; i < p.size(); ++i)
-        if (inBuffer(p.x[i], p.y[i], p.z[i])) fluid.prescribe(i, v, rho0);
+        if (inBuffer(p.x[i], p.y[i], p.z[i])) {
+            // What the water and the walls push on the held particle (the buffer's own pairs cancel).
+            force[0] += m * fluid.accelerationX()[i];
+            force[1] += m * fluid.accelerationY()[i];
+            force[2] += m * fluid.accelerationZ()[i];
+            fluid.prescribe(i, v, rho0);
+        }
+    return force;
 }
 
 size_t Nozzle::emit(WcsphFluid& fluid, double dt, const std::array<double, 3>& frameVelocity) {
     for (size_t a = 0; a < 3; ++a) mDesc.exit[a] += frameVelocity[a] * dt;
     mFrameVelocity = frameVelocity;
     // The layers moved v dt along the axis relative to the nozzle.
-    mNewest -= mDesc.speed * dt;
+    mNewest -= mSpeed * dt;
     size_t added = 0;
     while (mNewest < (mDesc.bufferLayers - 1.5) * mLayerSpacing) {
         mNewest += mLayerSpacing;

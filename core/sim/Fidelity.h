@@ -1,0 +1,30 @@
+#pragma once
+// Fidelity presets (DESIGN §5): the resolution knobs of a cut, set from the cutting depth d and
+// the jet radius R so that one name means the same accuracy at every depth.
+//
+//   level     voxel   water spacing        pick speed-up   coupling rate
+//   fast      d / 8   min(voxel / 5, R / 4)    300             0.1
+//   standard  d / 10  min(voxel / 5, R / 5)    300             0.1
+//   fine      d / 16  min(voxel / 4, R / 8)    100             0.3
+//
+// `standard` at d = 10 mm is the built-in default scene (1 mm voxels, 0.2 mm particles). The
+// rock's mass is never scaled by a preset. What each level costs and how far it is from `fine`
+// is what `jetpick converge` measures.
+//
+// Units: SI.
+
+#include "sim/SceneDesc.h"
+
+#include <string>
+#include <vector>
+
+namespace jetpick {
+
+/// The names of the presets, coarsest first.
+const std::vector<std::string>& fidelityLevels();
+
+/// Sets the scene's resolution knobs from preset `level` for its depth and jet radius. Throws
+/// std::invalid_argument for an unknown level.
+void applyFidelity(SceneDesc& scene, const std::string& level);
+
+} // namespace jetpick
