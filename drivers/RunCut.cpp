@@ -233,6 +233,8 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             {"particles_in_pick_max", jet->particlesInPickMax()},
             {"particles_max", jet->peakParticles()},
             {"particles_final", jet->fluid().particles().size()},
+            {"particles_removed_outside", jet->removedOutside()},
+            {"particles_removed_settled", jet->removedSettled()},
             {"wall_particles_final", jet->wallParticles()},
             {"water_steps", jet->waterSteps()},
             {"water_time_s", jet->waterTime()},

@@ -128,6 +128,10 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     REQUIRE(cut.jet() != nullptr);
     while (!cut.done()) cut.step();
     CHECK(cut.jet()->peakParticles() > 0);
+    // Every particle made is live or was removed.
+    const JetCut& j = *cut.jet();
+    CHECK(j.emitted() == j.fluid().particles().size() + j.removedOutside() + j.removedSettled());
+    CHECK(j.particlesInPickMax() == 0);
     CHECK(cut.jet()->wallParticles() > 0);
     double pushed = 0;
     for (const ForceSample& f : cut.history()) pushed = std::min(pushed, f.jetFz);

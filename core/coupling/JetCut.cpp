@@ -16,6 +16,10 @@ Vec3 plus(const Vec3& a, const Vec3& b) {
 
 /// Half-size of the region around the aim point where the water lives and the rock is its wall.
 constexpr double kRegion = 8e-3;
+/// Water slower than this fraction of the free jet's speed and farther than kSettledDistance
+/// from the aim point has settled into a film: it is removed.
+constexpr double kSettledSpeed = 0.02;
+constexpr double kSettledDistance = 4e-3;
 
 } // namespace
 
@@ -32,6 +36,7 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     nd.pumpPressure = scene.jet.pressure;
     mNozzle = std::make_unique<sph::Nozzle>(nd, scene.water.particleSpacing);
     mNozzle->prime(*mFluid);
+    mEmitted = mFluid->particles().size();
     mBackPressureTime = 4.0 * mLayout.radius / mFluid->params().eos.c;
     mPickWall = PickWall(PickGeometry(pickShapeFromScene(scene.pick)), mLayout, waterRegion(),
                          scene.water.particleSpacing, mFluid->kernel().support());
@@ -91,7 +96,7 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         mWall.accumulate(*mFluid, dt);
         mPickWall.accumulate(*mFluid, pickFirst, dt);
         mFluid->advance(dt);
-        mNozzle->emit(*mFluid, dt, pickVelocity);
+        mEmitted += mNozzle->emit(*mFluid, dt, pickVelocity);
         remaining -= dt;
         duration += dt;
         ++report.waterSteps;
@@ -125,7 +130,23 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
 
     // The region of interest moves with the pick; water that leaves it is gone.
     const Box region = waterRegion();
-    mFluid->removeOutside(plus(tip, region.lo), plus(tip, region.hi));
+    mRemovedOutside += mFluid->removeOutside(plus(tip, region.lo), plus(tip, region.hi));
+    // Water that has settled into a slow film far from the action carries no load worth its cost.
+    {
+        auto& p = mFluid->particles();
+        const Vec3 aim = plus(tip, mLayout.aim);
+        const double slow2 = std::pow(kSettledSpeed * mLayout.speed, 2),
+                     far2 = kSettledDistance * kSettledDistance;
+        std::vector<uint8_t> settled(p.size(), 0);
+        size_t any = 0;
+        for (size_t i = 0; i < p.size(); ++i) {
+            const double dx = p.x[i] - aim[0], dy = p.y[i] - aim[1], dz = p.z[i] - aim[2];
+            const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+            settled[i] = v2 < slow2 && dx * dx + dy * dy + dz * dz > far2;
+            any += settled[i];
+        }
+        if (any) mRemovedSettled += p.eraseFlagged(settled);
+    }
     if (mCalls++ % 16 == 0) {
         const auto& p = mFluid->particles();
         size_t inSteel = 0;

@@ -56,6 +56,11 @@ class JetCut {
     /// The most water particles found deeper than one spacing inside the pick's steel (sampled
     /// every 16 rock steps): water that went through the pick's wall.
     size_t particlesInPickMax() const { return mInPickMax; }
+    /// Particles removed so far: out of the region of interest, and settled into a slow film
+    /// (slower than 2 % of the free jet, farther than 4 mm from the aim point).
+    size_t removedOutside() const { return mRemovedOutside; }
+    size_t removedSettled() const { return mRemovedSettled; }
+    size_t emitted() const { return mEmitted; } ///< particles the nozzle made, the buffer's included
     double waterTime() const { return mWaterTime; }
     /// Mean exit speed over the water's time so far, m/s (below the free jet's under back pressure).
     double meanExitSpeed() const { return mWaterTime > 0.0 ? mSpeedTime / mWaterTime : mLayout.speed; }
@@ -75,7 +80,8 @@ class JetCut {
     double mRate = 1.0;
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;
-    size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mCalls = 0;
+    size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mCalls = 0, mRemovedOutside = 0, mRemovedSettled = 0,
+           mEmitted = 0;
     double mWaterTime = 0;
     double mBackPressure = 0, mBackPressureTime = 1e-6, mSpeedTime = 0;
 };
