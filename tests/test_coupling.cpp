@@ -261,3 +261,42 @@ TEST_CASE("water thrown at the pick stays out of its steel and pushes it, equal 
     for (size_t a = 0; a < 3; ++a)
         CHECK(culled.force[a] == Approx(full.force[a]).epsilon(1e-10).margin(1e-12));
 }
+
+TEST_CASE("no water passes through intact rock at the presets' particle-to-cell ratios", "[coupling][leak]") {
+    // A water slab at the 60 MPa jet speed, straight down and at 45 degrees, onto a block; for the
+    // ratios of the fidelity presets (cell over spacing 5, 5, 4); and spray (density at its floor,
+    // pressure at the cavitation floor), which no pressure pushes back.
+    for (const double ratio : {5.0, 4.0})
+        for (const double tilt : {0.0, 45.0})
+            for (const double density : {1000.0, 900.0}) {
+                const double dx = 0.25e-3, h = ratio * dx;
+                SceneDesc s;
+                s.water.particleSpacing = dx;
+                sph::WcsphFluid fluid(sph::fluidParamsFromScene(s.water));
+                auto rock = block(8, 8, 6, h);
+                RockWall rw(dx, fluid.kernel().support());
+                rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, fluid.wall());
+                const double v = 346.0, t = tilt * M_PI / 180.0;
+                const double cx = 4 * h, cy = 4 * h;
+                for (int i = 0; i < 8; ++i)
+                    for (int j = 0; j < 8; ++j)
+                        for (int k = 0; k < 8; ++k)
+                            fluid.particles().append(cx + (i - 3.5) * dx, cy + (j - 3.5) * dx, (k + 1.0) * dx,
+                                                     v * std::sin(t), 0.0, -v * std::cos(t), density, 0.0);
+                double time = 0, deepest = 0;
+                while (time < 15e-6) {
+                    fluid.computeRates();
+                    const double dt = fluid.stableTimeStep();
+                    fluid.advance(dt);
+                    time += dt;
+                    const auto& p = fluid.particles();
+                    for (size_t i = 0; i < p.size(); ++i)
+                        if (p.x[i] > 0.0 && p.x[i] < 8 * h && p.y[i] > 0.0 &&
+                            p.y[i] < 8 * h) // over the block
+                            deepest = std::min(deepest, p.z[i]);
+                }
+                INFO("cell / spacing " << ratio << ", tilt " << tilt << ", density " << density
+                                       << ": deepest " << deepest * 1e3 << " mm");
+                CHECK(deepest > -dx);
+            }
+}

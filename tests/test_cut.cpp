@@ -132,6 +132,7 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     const JetCut& j = *cut.jet();
     CHECK(j.emitted() == j.fluid().particles().size() + j.removedOutside() + j.removedSettled());
     CHECK(j.particlesInPickMax() == 0);
+    CHECK(j.particlesInRockMax() == 0);
     CHECK(cut.jet()->wallParticles() > 0);
     double pushed = 0;
     for (const ForceSample& f : cut.history()) pushed = std::min(pushed, f.jetFz);

@@ -154,6 +154,22 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
             inSteel += mPickWall.inSteel({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]},
                                          mScene.water.particleSpacing);
         mInPickMax = std::max(mInPickMax, inSteel);
+        // Water inside intact rock: in a live cell whose 26 neighbours are all live too.
+        const auto live = [&](const Ijk& c) {
+            const uint32_t idx = rock.index->cellIndex(c);
+            return idx != kNoIndex && rock.status[idx] == uint8_t(CellStatus::Active);
+        };
+        size_t inRock = 0;
+        for (size_t i = 0; i < p.size(); ++i) {
+            const Ijk c{int(std::floor(p.x[i] / h)), int(std::floor(p.y[i] / h)),
+                        int(std::floor(p.z[i] / h))};
+            bool intact = true;
+            for (int a = -1; a <= 1 && intact; ++a)
+                for (int b = -1; b <= 1 && intact; ++b)
+                    for (int q = -1; q <= 1 && intact; ++q) intact = live({c.i + a, c.j + b, c.k + q});
+            inRock += intact;
+        }
+        mInRockMax = std::max(mInRockMax, inRock);
     }
     report.particles = mFluid->particles().size();
     mPeak = std::max(mPeak, report.particles);

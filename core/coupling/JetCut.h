@@ -56,6 +56,9 @@ class JetCut {
     /// The most water particles found deeper than one spacing inside the pick's steel (sampled
     /// every 16 rock steps): water that went through the pick's wall.
     size_t particlesInPickMax() const { return mInPickMax; }
+    /// The most water particles found inside intact rock (a live cell among 26 live ones), sampled
+    /// likewise: water that went through the rock's wall.
+    size_t particlesInRockMax() const { return mInRockMax; }
     /// Particles removed so far: out of the region of interest, and settled into a slow film
     /// (slower than 2 % of the free jet, farther than 4 mm from the aim point).
     size_t removedOutside() const { return mRemovedOutside; }
@@ -80,8 +83,8 @@ class JetCut {
     double mRate = 1.0;
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;
-    size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mCalls = 0, mRemovedOutside = 0, mRemovedSettled = 0,
-           mEmitted = 0;
+    size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mRemovedOutside = 0,
+           mRemovedSettled = 0, mEmitted = 0;
     double mWaterTime = 0;
     double mBackPressure = 0, mBackPressureTime = 1e-6, mSpeedTime = 0;
 };

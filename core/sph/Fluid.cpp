@@ -93,10 +93,11 @@ struct Sums {
 struct Constants {
     Kernel kernel;
     double h, invH, eta2, tiny, alpha, beta, mass;
+    double repel = 0, core2 = 0; ///< wall pairs: D / m and the core radius squared (see computeRates)
 };
 
 /// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out.
-template <KernelKind K, bool Masked>
+template <KernelKind K, bool Masked, bool Wall>
 [[gnu::always_inline]] inline void addPairs(const Self& s, const Neighbours& n, size_t j, size_t end,
                                             const Constants& k, Sums<VecD>& sum) {
     using T = VecD;
@@ -109,9 +110,13 @@ template <KernelKind K, bool Masked>
     // keeps the self pair finite (its terms all carry x_ij = 0).
     const T rinv = lanes::rsqrt(T(r2 + k.tiny));
     T f = k.kernel.gradientFactorAt<K>(T(r2 * rinv * k.invH));
+    T r2core = r2; // r^2 for the wall's core, out of reach on masked lanes
     if constexpr (Masked) {
         const VecD lane = {0, 1, 2, 3, 4, 5, 6, 7};
-        f = (lane + double(j) < double(end)) ? f : VecD{};
+        const auto valid = lane + double(j) < double(end);
+        f = valid ? f : VecD{};
+        const T far = r2 + 1e300;
+        r2core = valid ? r2 : far;
     } else {
         (void)end;
     }
@@ -127,7 +132,13 @@ template <KernelKind K, bool Masked>
     const T viscous = (-k.alpha * 0.5 * (s.c + lanes::load<T>(n.c + j)) * mu + k.beta * mu * mu) *
                       (0.5 * (s.invRho + lanes::load<T>(n.invRho + j)));
     const T pi = vdotx < 0.0 ? viscous : T{};
-    const T coef = (s.pr + lanes::load<T>(n.pr + j) + pi) * f;
+    T coef = (s.pr + lanes::load<T>(n.pr + j) + pi) * f;
+    if constexpr (Wall) {
+        // The hard core of a wall particle: D ((r0/r)^12 - (r0/r)^4) / r^2 inside r0, outward.
+        const T q2 = k.core2 * rinv * rinv, q4 = q2 * q2, q12 = q4 * q4 * q4;
+        const T core = k.repel * (q12 - q4) * rinv * rinv;
+        coef -= r2core < k.core2 ? core : T{};
+    }
     sum.ax -= coef * dx;
     sum.ay -= coef * dy;
     sum.az -= coef * dz;
@@ -136,7 +147,7 @@ template <KernelKind K, bool Masked>
 
 /// Particle i's sums over its nine neighbour ranges, eight lanes at a time; returns the pairs
 /// evaluated.
-template <KernelKind K>
+template <KernelKind K, bool Wall>
 size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const Neighbours& neighbours,
                    const Constants& constants, Sums<VecD>& sums) {
     // Local copies: the sums stay in registers and the array pointers need no reload after each
@@ -149,8 +160,8 @@ size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t first = range[0], last = range[1];
         size_t j = first;
-        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addPairs<K, false>(s, nb, j, last, k, v);
-        if (j < last) addPairs<K, true>(s, nb, j, last, k, v);
+        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addPairs<K, false, Wall>(s, nb, j, last, k, v);
+        if (j < last) addPairs<K, true, Wall>(s, nb, j, last, k, v);
         pairs += last - first;
     }
     sums = v;
@@ -190,6 +201,14 @@ void WcsphFluid::computeRates() {
     // that lifts the film off the wall).
     Constants kWall = k;
     kWall.alpha = kWall.beta = 0.0;
+    // Spray (density at the floor, pressure at the cavitation floor) meets a wall with no pressure
+    // to push it back and would fly through a wall one support thick. A hard core stops it: a
+    // Lennard-Jones-like force (Monaghan 1994) inside r0 = dx / 2 of a wall particle, with
+    // D = c0^2 / 20: its potential, about D (r0/r)^11 / 11, passes the kinetic energy per mass of
+    // an 800 m/s jet (3.2e5 J/kg) at r = 0.7 r0. Water at rest on a wall sits about dx from it
+    // and never feels the core. Pair by pair, equal and opposite, like the rest of the wall force.
+    kWall.core2 = 0.25 * mParams.spacing * mParams.spacing;
+    kWall.repel = 0.05 * eos.c * eos.c / mMass;
     const bool wendland = mKernel.kind == KernelKind::WendlandC2;
 
     // Sort the water by cell; sort the wall particles within reach into the same cells.
@@ -267,11 +286,12 @@ void WcsphFluid::computeRates() {
                      g.vz[i], g.rho[i], g.pr[i], g.c[i],  g.invRho[i]};
         Sums<VecD> v;
         const uint32_t cell = fluidCell[i];
-        pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mCells, cell, fluidNb, k, v)
-                          : sumParticle<KernelKind::CubicSpline>(s, mCells, cell, fluidNb, k, v);
+        pairs += wendland ? sumParticle<KernelKind::WendlandC2, false>(s, mCells, cell, fluidNb, k, v)
+                          : sumParticle<KernelKind::CubicSpline, false>(s, mCells, cell, fluidNb, k, v);
         if (nw > 0)
-            pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mWallCells, cell, wallNb, kWall, v)
-                              : sumParticle<KernelKind::CubicSpline>(s, mWallCells, cell, wallNb, kWall, v);
+            pairs += wendland
+                         ? sumParticle<KernelKind::WendlandC2, true>(s, mWallCells, cell, wallNb, kWall, v)
+                         : sumParticle<KernelKind::CubicSpline, true>(s, mWallCells, cell, wallNb, kWall, v);
         // Combine.
         mDrho[i] = k.mass * lanes::sum(v.drho) - diffusionScale * lanes::sum(v.diffusion);
         mAx[i] = k.mass * lanes::sum(v.ax);
@@ -288,8 +308,9 @@ void WcsphFluid::computeRates() {
         const Self s{wg.x[w],  wg.y[w],   wg.z[w],  wg.vx[w], wg.vy[w],
                      wg.vz[w], wg.rho[w], wg.pr[w], wg.c[w],  wg.invRho[w]};
         Sums<VecD> v;
-        pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mCells, wallCell[w], fluidNb, kWall, v)
-                          : sumParticle<KernelKind::CubicSpline>(s, mCells, wallCell[w], fluidNb, kWall, v);
+        pairs += wendland
+                     ? sumParticle<KernelKind::WendlandC2, true>(s, mCells, wallCell[w], fluidNb, kWall, v)
+                     : sumParticle<KernelKind::CubicSpline, true>(s, mCells, wallCell[w], fluidNb, kWall, v);
         const size_t o = mActive[mWallCells.order()[w]];
         mWallFx[o] = k.mass * k.mass * lanes::sum(v.ax);
         mWallFy[o] = k.mass * k.mass * lanes::sum(v.ay);
