@@ -93,7 +93,7 @@ struct Sums {
 struct Constants {
     Kernel kernel;
     double h, invH, eta2, tiny, alpha, beta, mass;
-    double repel = 0, core2 = 0; ///< wall pairs: D / m and the core radius squared (see computeRates)
+    double repel = 0, core2 = 0, coreCapInv = 0; ///< wall pairs: D / m, r0^2, 1 / (0.8 r0)
 };
 
 /// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out.
@@ -134,9 +134,12 @@ template <KernelKind K, bool Masked, bool Wall>
     const T pi = vdotx < 0.0 ? viscous : T{};
     T coef = (s.pr + lanes::load<T>(n.pr + j) + pi) * f;
     if constexpr (Wall) {
-        // The hard core of a wall particle: D ((r0/r)^12 - (r0/r)^4) / r^2 inside r0, outward.
-        const T q2 = k.core2 * rinv * rinv, q4 = q2 * q2, q12 = q4 * q4 * q4;
-        const T core = k.repel * (q12 - q4) * rinv * rinv;
+        // The hard core of a wall particle: D ((r0/rc)^12 - (r0/rc)^4) / rc inside r0, outward,
+        // with rc = max(r, 0.8 r0): the force stops growing at 0.8 r0 (see computeRates).
+        const T cap = rinv * 0.0 + k.coreCapInv;
+        const T rcinv = lanes::vmin(rinv, cap);
+        const T q2 = k.core2 * rcinv * rcinv, q4 = q2 * q2, q12 = q4 * q4 * q4;
+        const T core = k.repel * (q12 - q4) * rcinv * rinv;
         coef -= r2core < k.core2 ? core : T{};
     }
     sum.ax -= coef * dx;
@@ -206,9 +209,14 @@ void WcsphFluid::computeRates() {
     // Lennard-Jones-like force (Monaghan 1994) inside r0 = dx / 2 of a wall particle, with
     // D = c0^2 / 20: its potential, about D (r0/r)^11 / 11, passes the kinetic energy per mass of
     // an 800 m/s jet (3.2e5 J/kg) at r = 0.7 r0. Water at rest on a wall sits about dx from it
-    // and never feels the core. Pair by pair, equal and opposite, like the rest of the wall force.
+    // and never feels the core. The force stops growing inside 0.8 r0, at 12 D / r0 (1.6e10 m/s^2
+    // for 0.25 mm water), so that water squeezed between two walls (the pick and the rock it
+    // presses) cannot drive the step to nothing; the work to go from 0.8 r0 to a wall particle is
+    // still 1.6e6 J/kg, the kinetic energy of water at 1800 m/s. Pair by pair, equal and opposite,
+    // like the rest of the wall force.
     kWall.core2 = 0.25 * mParams.spacing * mParams.spacing;
     kWall.repel = 0.05 * eos.c * eos.c / mMass;
+    kWall.coreCapInv = 1.0 / (0.8 * 0.5 * mParams.spacing);
     const bool wendland = mKernel.kind == KernelKind::WendlandC2;
 
     // Sort the water by cell; sort the wall particles within reach into the same cells.
