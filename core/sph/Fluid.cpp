@@ -94,6 +94,7 @@ struct Constants {
     Kernel kernel;
     double h, invH, eta2, tiny, alpha, beta, mass;
     double repel = 0, core2 = 0, coreCapInv = 0; ///< wall pairs: D / m, r0^2, 1 / (0.8 r0)
+    bool waterIsSelf = true;                     ///< wall pairs: which side of the pair is the water
 };
 
 /// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out.
@@ -140,7 +141,9 @@ template <KernelKind K, bool Masked, bool Wall>
         const T rcinv = lanes::vmin(rinv, cap);
         const T q2 = k.core2 * rcinv * rcinv, q4 = q2 * q2, q12 = q4 * q4 * q4;
         const T core = k.repel * (q12 - q4) * rcinv * rinv;
-        coef -= r2core < k.core2 ? core : T{};
+        // Only water without pressure (spray) feels it: compressed water is held by the pressure.
+        const T waterPr = k.waterIsSelf ? T(lanes::load<T>(n.pr + j) * 0.0 + s.pr) : lanes::load<T>(n.pr + j);
+        coef -= (r2core < k.core2) & (waterPr <= 0.0) ? core : T{};
     }
     sum.ax -= coef * dx;
     sum.ay -= coef * dy;
@@ -209,14 +212,19 @@ void WcsphFluid::computeRates() {
     // Lennard-Jones-like force (Monaghan 1994) inside r0 = dx / 2 of a wall particle, with
     // D = c0^2 / 20: its potential, about D (r0/r)^11 / 11, passes the kinetic energy per mass of
     // an 800 m/s jet (3.2e5 J/kg) at r = 0.7 r0. Water at rest on a wall sits about dx from it
-    // and never feels the core. The force stops growing inside 0.8 r0, at 12 D / r0 (1.6e10 m/s^2
-    // for 0.25 mm water), so that water squeezed between two walls (the pick and the rock it
-    // presses) cannot drive the step to nothing; the work to go from 0.8 r0 to a wall particle is
-    // still 1.6e6 J/kg, the kinetic energy of water at 1800 m/s. Pair by pair, equal and opposite,
-    // like the rest of the wall force.
+    // and never feels the core, and only water at or below zero pressure feels it at all. Known
+    // cost: the thin film far out on the jet-plate's plate is at zero pressure too, the core lifts
+    // it, and the plate gets 8 % more than rho A v^2 (verify jet-plate fails its 5 %); a core of
+    // 0.3 dx let spray into the rock again (244 of 3700 particles). Open (docs/decisions.md). The force stops
+    // growing inside 0.8 r0, at 12 D / r0 (1.6e10 m/s^2 for 0.25 mm water), so that water squeezed between
+    // two walls (the pick and the rock it presses) cannot drive the step to nothing; the work to go from 0.8
+    // r0 to a wall particle is still 1.6e6 J/kg, the kinetic energy of water at 1800 m/s. Pair by pair, equal
+    // and opposite, like the rest of the wall force.
     kWall.core2 = 0.25 * mParams.spacing * mParams.spacing;
     kWall.repel = 0.05 * eos.c * eos.c / mMass;
     kWall.coreCapInv = 1.0 / (0.8 * 0.5 * mParams.spacing);
+    Constants kWallSide = kWall; // the same pairs summed from the wall's side
+    kWallSide.waterIsSelf = false;
     const bool wendland = mKernel.kind == KernelKind::WendlandC2;
 
     // Sort the water by cell; sort the wall particles within reach into the same cells.
@@ -316,9 +324,10 @@ void WcsphFluid::computeRates() {
         const Self s{wg.x[w],  wg.y[w],   wg.z[w],  wg.vx[w], wg.vy[w],
                      wg.vz[w], wg.rho[w], wg.pr[w], wg.c[w],  wg.invRho[w]};
         Sums<VecD> v;
-        pairs += wendland
-                     ? sumParticle<KernelKind::WendlandC2, true>(s, mCells, wallCell[w], fluidNb, kWall, v)
-                     : sumParticle<KernelKind::CubicSpline, true>(s, mCells, wallCell[w], fluidNb, kWall, v);
+        pairs +=
+            wendland
+                ? sumParticle<KernelKind::WendlandC2, true>(s, mCells, wallCell[w], fluidNb, kWallSide, v)
+                : sumParticle<KernelKind::CubicSpline, true>(s, mCells, wallCell[w], fluidNb, kWallSide, v);
         const size_t o = mActive[mWallCells.order()[w]];
         mWallFx[o] = k.mass * k.mass * lanes::sum(v.ax);
         mWallFy[o] = k.mass * k.mass * lanes::sum(v.ay);
