@@ -17,6 +17,26 @@ std::unique_ptr<RockModel> block(int nx, int ny, int nz, double h) {
     dyn.voxel = h;
     return buildRockModel(boxCells({0, 0, -nz}, {nx, ny, 0}), rockMaterialFromScene(rd, h), dyn);
 }
+/// Oracle: the sub-lattice points (spacing dx) of an nx x ny x nz block of cells h (top at z = 0)
+/// whose distance to the rock's surface is within `reach`; `distance` gives that distance for a
+/// point, or a negative value for a point that is not in the rock.
+template <class Distance>
+size_t pointsWithinReach(int nx, int ny, int nz, double h, double dx, double reach, Distance distance) {
+    const int n = int(std::lround(h / dx));
+    size_t count = 0;
+    for (int i = 0; i < nx * n; ++i)
+        for (int j = 0; j < ny * n; ++j)
+            for (int k = 0; k < nz * n; ++k) {
+                const double d = distance((i + 0.5) * dx, (j + 0.5) * dx, -(k + 0.5) * dx);
+                count += d >= 0.0 && d <= reach;
+            }
+    return count;
+}
+
+/// Distance of a point inside the block from its outer faces.
+double toBlockFaces(double x, double y, double z, double lx, double ly, double lz) {
+    return std::min({x, lx - x, y, ly - y, -z, z + lz});
+}
 } // namespace
 
 TEST_CASE("the wall is the sub-lattice within one support of the block's surface", "[coupling]") {
@@ -26,14 +46,9 @@ TEST_CASE("the wall is the sub-lattice within one support of the block's surface
     sph::WallParticles wall;
     rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
     // Oracle: every sub-lattice point of the block within `reach` of its outer surface.
-    size_t expected = 0;
-    for (int i = 0; i < 20; ++i)
-        for (int j = 0; j < 15; ++j)
-            for (int k = 0; k < 15; ++k) {
-                const double x = (i + 0.5) * dx, y = (j + 0.5) * dx, z = -(k + 0.5) * dx;
-                const double d = std::min({x, 4e-3 - x, y, 3e-3 - y, -z, z + 3e-3});
-                expected += d <= reach;
-            }
+    const size_t expected = pointsWithinReach(4, 3, 3, h, dx, reach, [](double x, double y, double z) {
+        return toBlockFaces(x, y, z, 4e-3, 3e-3, 3e-3);
+    });
     CHECK(wall.size() == expected);
     CHECK(rw.cells() == 4 * 3 * 3 - 2 * 1 * 1); // all but the two interior cells
 
@@ -57,31 +72,19 @@ TEST_CASE("a support longer than a cell: the wall reaches into the cells below t
     RockWall rw(dx, reach);
     sph::WallParticles wall;
     rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
-    size_t expected = 0;
-    for (int i = 0; i < 12; ++i)
-        for (int j = 0; j < 10; ++j)
-            for (int k = 0; k < 10; ++k) {
-                const double x = (i + 0.5) * dx, y = (j + 0.5) * dx, z = -(k + 0.5) * dx;
-                const double d = std::min({x, 3e-3 - x, y, 2.5e-3 - y, -z, z + 2.5e-3});
-                expected += d <= reach;
-            }
-    CHECK(wall.size() == expected);
+    CHECK(wall.size() == pointsWithinReach(6, 5, 5, h, dx, reach, [](double x, double y, double z) {
+              return toBlockFaces(x, y, z, 3e-3, 2.5e-3, 2.5e-3);
+          }));
     // Erode a corner cell of the top: the points under its edges and its corner are at the
     // Euclidean distance from it, not at a face's.
     rock->status[rock->index->cellIndex({0, 0, -1})] = uint8_t(CellStatus::Eroded);
     rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
-    size_t expectedAfter = 0;
-    for (int i = 0; i < 12; ++i)
-        for (int j = 0; j < 10; ++j)
-            for (int k = 0; k < 10; ++k) {
-                const double x = (i + 0.5) * dx, y = (j + 0.5) * dx, z = -(k + 0.5) * dx;
-                if (x < h && y < h && z > -h) continue; // in the eroded cell
-                double d = std::min({x, 3e-3 - x, y, 2.5e-3 - y, -z, z + 2.5e-3});
-                const double gx = std::max(0.0, x - h), gy = std::max(0.0, y - h), gz = std::max(0.0, -h - z);
-                d = std::min(d, std::sqrt(gx * gx + gy * gy + gz * gz));
-                expectedAfter += d <= reach;
-            }
-    CHECK(wall.size() == expectedAfter);
+    CHECK(wall.size() == pointsWithinReach(6, 5, 5, h, dx, reach, [&](double x, double y, double z) {
+              if (x < h && y < h && z > -h) return -1.0; // in the eroded cell
+              const double gx = std::max(0.0, x - h), gy = std::max(0.0, y - h), gz = std::max(0.0, -h - z);
+              return std::min(toBlockFaces(x, y, z, 3e-3, 2.5e-3, 2.5e-3),
+                              std::sqrt(gx * gx + gy * gy + gz * gz));
+          }));
 }
 
 TEST_CASE("the water's force goes to the cells' nodes in equal parts and adds up", "[coupling]") {

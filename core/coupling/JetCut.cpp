@@ -51,13 +51,9 @@ Box JetCut::waterRegion() const {
 }
 
 void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {
-    const Vec3 aim = plus(tip, mLayout.aim);
-    const double d = mScene.pick.depth;
-    Box region{{aim[0] - kRegion, aim[1] - kRegion, -d - kRegion},
-               {aim[0] + kRegion, aim[1] + kRegion, 0.5e-3}};
-    // JCP and JRP aim at the tip: the region reaches back over the groove as well.
-    region.lo[0] = std::min(region.lo[0], tip[0] - kRegion);
-    mWall.rebuild(rock, region, mFluid->wall());
+    // The rock is the water's wall where the water lives.
+    const Box region = waterRegion();
+    mWall.rebuild(rock, {plus(tip, region.lo), plus(tip, region.hi)}, mFluid->wall());
     mEroded = rock.erodedCells;
     mWallTipX = tip[0];
 }
