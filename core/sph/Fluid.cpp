@@ -335,8 +335,6 @@ void WcsphFluid::computeRates() {
         mWallP[o] = wallP[w];
     }
     mPairs = pairs;
-    mWallsInGrid = nw;
-    mWallsWet = size_t(std::count(wet.begin(), wet.end(), uint8_t(1)));
     if (!eos.needsEnergy()) std::fill(mDe.begin(), mDe.end(), 0.0);
 }
 

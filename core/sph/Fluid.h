@@ -168,11 +168,6 @@ class WcsphFluid {
 
     FluidTotals totals() const;
 
-    /// Wall particles inside the water's cell grid at the last computeRates(), and those of them
-    /// with water within reach.
-    size_t wallsInGrid() const { return mWallsInGrid; }
-    size_t wallsWet() const { return mWallsWet; }
-
     /// Pair interactions evaluated by the last computeRates() (lanes included, masked or not).
     size_t pairsEvaluated() const { return mPairs; }
 
@@ -221,7 +216,7 @@ class WcsphFluid {
     std::vector<double> mWallFx, mWallFy, mWallFz, mWallP;
     std::vector<double> mPressure, mAx, mAy, mAz, mDrho, mDe;
     double mMaxSound = 0;
-    size_t mPairs = 0, mWallsInGrid = 0, mWallsWet = 0;
+    size_t mPairs = 0;
 };
 
 } // namespace jetpick::sph
