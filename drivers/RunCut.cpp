@@ -232,6 +232,8 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             {"pick_wall_particles", jet->pickWallParticles()},
             {"particles_in_pick_max", jet->particlesInPickMax()},
             {"particles_in_rock_max", jet->particlesInRockMax()},
+            {"particles_stopped_at_wall", jet->stoppedAtWall()},
+            {"particles_pushed_by_pick", jet->pushedByPick()},
             {"particles_max", jet->peakParticles()},
             {"particles_final", jet->fluid().particles().size()},
             {"particles_removed_outside", jet->removedOutside()},

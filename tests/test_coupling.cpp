@@ -228,8 +228,8 @@ TEST_CASE("water thrown at the pick stays out of its steel and pushes it, equal 
                                     s2;
             }
             const double dt = fluid.stableTimeStep();
-            wall.accumulate(fluid, 0, dt);
             fluid.advance(dt);
+            wall.accumulate(fluid, 0, dt);
             o.time += dt;
             const auto& p = fluid.particles();
             for (size_t i = 0; i < p.size(); ++i) o.inSteel += wall.inSteel({p.x[i], p.y[i], p.z[i]}, dx);
@@ -268,7 +268,9 @@ TEST_CASE("water thrown at the pick stays out of its steel and pushes it, equal 
 TEST_CASE("no water passes through intact rock at the presets' particle-to-cell ratios", "[coupling][leak]") {
     // A water slab at the 60 MPa jet speed, straight down and at 45 degrees, onto a block; for the
     // ratios of the fidelity presets (cell over spacing 5, 5, 4); and spray (density at its floor,
-    // pressure at the cavitation floor), which no pressure pushes back.
+    // pressure at the cavitation floor), which no pressure pushes back. The rock's live cells are
+    // the solid behind the wall: no particle is ever inside one, and what the water loses the
+    // wall takes.
     for (const double ratio : {5.0, 4.0})
         for (const double tilt : {0.0, 45.0})
             for (const double density : {1000.0, 900.0}) {
@@ -279,6 +281,7 @@ TEST_CASE("no water passes through intact rock at the presets' particle-to-cell 
                 auto rock = block(8, 8, 6, h);
                 RockWall rw(dx, fluid.kernel().support());
                 rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, fluid.wall());
+                fluid.setSolid([&](double x, double y, double z) { return inIntactRock(*rock, x, y, z); });
                 const double v = 346.0, t = tilt * M_PI / 180.0;
                 const double cx = 4 * h, cy = 4 * h;
                 for (int i = 0; i < 8; ++i)
@@ -286,11 +289,19 @@ TEST_CASE("no water passes through intact rock at the presets' particle-to-cell 
                         for (int k = 0; k < 8; ++k)
                             fluid.particles().append(cx + (i - 3.5) * dx, cy + (j - 3.5) * dx, (k + 1.0) * dx,
                                                      v * std::sin(t), 0.0, -v * std::cos(t), density, 0.0);
-                double time = 0, deepest = 0;
+                const sph::FluidTotals before = fluid.totals();
+                std::array<double, 3> impulse{0, 0, 0};
+                double time = 0, deepest = 1.0, scale = 0;
                 while (time < 15e-6) {
                     fluid.computeRates();
                     const double dt = fluid.stableTimeStep();
                     fluid.advance(dt);
+                    for (size_t k = 0; k < fluid.wall().size(); ++k) {
+                        impulse[0] += fluid.wallForceX()[k] * dt;
+                        impulse[1] += fluid.wallForceY()[k] * dt;
+                        impulse[2] += fluid.wallForceZ()[k] * dt;
+                        scale += std::abs(fluid.wallForceZ()[k]) * dt;
+                    }
                     time += dt;
                     const auto& p = fluid.particles();
                     for (size_t i = 0; i < p.size(); ++i)
@@ -298,8 +309,12 @@ TEST_CASE("no water passes through intact rock at the presets' particle-to-cell 
                             p.y[i] < 8 * h) // over the block
                             deepest = std::min(deepest, p.z[i]);
                 }
+                const sph::FluidTotals after = fluid.totals();
                 INFO("cell / spacing " << ratio << ", tilt " << tilt << ", density " << density
-                                       << ": deepest " << deepest * 1e3 << " mm");
-                CHECK(deepest > -dx);
+                                       << ": deepest " << deepest * 1e3 << " mm, stopped "
+                                       << fluid.stoppedAtWall());
+                CHECK(deepest >= 0.0);
+                for (size_t a = 0; a < 3; ++a)
+                    CHECK(std::abs(after.momentum[a] - before.momentum[a] + impulse[a]) < 1e-12 * scale);
             }
 }

@@ -361,13 +361,13 @@ TEST_CASE("water on a wall: the wall's force is the water's momentum change, and
     while (t < 6e-6) { // the column's length / v is 2.9 us: all of it has turned by then
         fluid.computeRates();
         const double dt = fluid.stableTimeStep();
+        fluid.advance(dt);
         for (size_t k = 0; k < fluid.wall().size(); ++k) {
             impulse[0] += fluid.wallForceX()[k] * dt;
             impulse[1] += fluid.wallForceY()[k] * dt;
             impulse[2] += fluid.wallForceZ()[k] * dt;
             impulseScale += std::abs(fluid.wallForceZ()[k]) * dt;
         }
-        fluid.advance(dt);
         const auto& p = fluid.particles();
         for (size_t i = 0; i < p.size(); ++i)
             if (std::abs(p.x[i]) < 1.4e-3 && std::abs(p.y[i]) < 1.4e-3) lowest = std::min(lowest, p.z[i]);
@@ -383,6 +383,74 @@ TEST_CASE("water on a wall: the wall's force is the water's momentum change, and
     // No water passed the wall's first layer of particles (half a spacing below its surface); the
     // water that falls past the plate's edge is not counted.
     CHECK(lowest > -0.5 * dx);
+}
+
+TEST_CASE("water driven into a solid stops at its face, slides along it, and the wall takes the impulse",
+          "[sph][wall]") {
+    // Drops of spray sliding at 200 m/s just above a plate, pressed into it by a body force (1e10
+    // m/s^2) that the wall's pressure cannot hold; with and without the solid behind the plate.
+    FluidParams fp;
+    fp.spacing = 0.1e-3;
+    const double dx = fp.spacing, v = 200.0, g = 1e10;
+    struct Outcome {
+        double lowest = 1.0, impulseScale = 0, time = 0;
+        std::array<double, 3> impulse{0, 0, 0}, external{0, 0, 0};
+        FluidTotals before, after;
+        size_t stopped = 0;
+    };
+    auto run = [&](bool solid) {
+        WcsphFluid fluid(fp);
+        addPlate(fluid, 1.5e-3, dx);
+        if (solid)
+            fluid.setSolid([](double x, double y, double z) {
+                return z < 0.0 && std::abs(x) < 1.5e-3 && std::abs(y) < 1.5e-3;
+            });
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j)
+                fluid.particles().append((2 * i - 12) * dx, (2 * j - 5) * dx, 0.6 * dx, v, 0.0, 0.0,
+                                         0.9 * fp.eos.rho0, 0.0);
+        Outcome o;
+        o.before = fluid.totals();
+        while (o.time < 2e-6) {
+            fluid.computeRates();
+            for (double& a : fluid.accelerationZ()) a -= g;
+            const double dt = std::min(fluid.stableTimeStep(), 2e-9);
+            o.external[2] -= fluid.mass() * g * double(fluid.particles().size()) * dt;
+            fluid.advance(dt);
+            for (size_t k = 0; k < fluid.wall().size(); ++k) {
+                o.impulse[0] += fluid.wallForceX()[k] * dt;
+                o.impulse[1] += fluid.wallForceY()[k] * dt;
+                o.impulse[2] += fluid.wallForceZ()[k] * dt;
+                o.impulseScale += std::abs(fluid.wallForceZ()[k]) * dt;
+            }
+            const auto& p = fluid.particles();
+            for (size_t i = 0; i < p.size(); ++i)
+                if (std::abs(p.x[i]) < 1.4e-3 && std::abs(p.y[i]) < 1.4e-3)
+                    o.lowest = std::min(o.lowest, p.z[i]);
+            o.time += dt;
+        }
+        o.after = fluid.totals();
+        o.stopped = fluid.stoppedAtWall();
+        return o;
+    };
+    const Outcome open = run(false), held = run(true);
+    // Without the solid the wall's pressure lets them into it (their centres pass its face).
+    CHECK(open.lowest < -0.2 * dx);
+    CHECK(open.stopped == 0);
+    // With it, none is ever inside, and the stops keep momentum to round-off: the water's change
+    // is the body force's impulse less the wall's.
+    CHECK(held.lowest >= 0.0);
+    CHECK(held.stopped > 0);
+    REQUIRE(held.impulseScale > 0.5 * std::abs(held.external[2]));
+    for (size_t a = 0; a < 3; ++a) {
+        INFO("component " << a);
+        CHECK(std::abs(held.after.momentum[a] - held.before.momentum[a] + held.impulse[a] -
+                       held.external[a]) < 1e-12 * held.impulseScale);
+    }
+    // The stop takes the normal velocity only: the drops slide on with their tangential momentum
+    // (what the pairs change of it is small), and do not fall.
+    CHECK(held.after.momentum[0] == Approx(held.before.momentum[0]).epsilon(0.05));
+    CHECK(std::abs(held.after.momentum[2]) < 0.05 * std::abs(held.external[2]));
 }
 
 TEST_CASE("the nozzle emits rho0 pi R^2 v and holds its buffer", "[sph][nozzle]") {

@@ -40,6 +40,16 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     mBackPressureTime = 4.0 * mLayout.radius / mFluid->params().eos.c;
     mPickWall = PickWall(PickGeometry(pickShapeFromScene(scene.pick)), mLayout, waterRegion(),
                          scene.water.particleSpacing, mFluid->kernel().support());
+    // The solids behind the walls, where the walls are: the pick's steel, and the rock's live cells
+    // outside the pick's outline (the pick has pushed the rock out of the cells it overlaps, and
+    // its bore is open), inside the water's region (step() keeps the rock and the tip current).
+    const Box region = waterRegion();
+    mFluid->setSolid([this, region](double x, double y, double z) {
+        const Vec3 rel{x - mTip[0], y - mTip[1], z - mTip[2]};
+        if (!mRock || !region.contains(rel)) return false;
+        if (mPickWall.inOutline(rel)) return mPickWall.inSteel(rel, 0.0);
+        return inIntactRock(*mRock, x, y, z);
+    });
 }
 
 Box JetCut::waterRegion() const {
@@ -66,6 +76,14 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         mWall.follow(rock, mFluid->wall());
     const size_t pickFirst = mWall.size();
     mPickWall.place(mFluid->wall(), pickFirst, tip, pickVelocity);
+    mRock = &rock;
+    mTip = tip;
+    // The pick has moved by one step onto the water at its face: that water goes ahead of it.
+    {
+        double farthest = 0;
+        mPushedByPick += mPickWall.pushOut(mFluid->particles(), mFluid->mass(), tip, pickVelocity, farthest);
+        mFluid->moved(farthest, 0.0);
+    }
 
     // Water substeps over f of the rock step; the nozzle moves with the pick meanwhile.
     JetStepReport report;
@@ -89,9 +107,9 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
             (mNozzle->backPressure(held) - mBackPressure) * std::min(1.0, dt / mBackPressureTime);
         mNozzle->throttle(mBackPressure);
         mSpeedTime += mNozzle->speed() * dt;
+        mFluid->advance(dt);
         mWall.accumulate(*mFluid, dt);
         mPickWall.accumulate(*mFluid, pickFirst, dt);
-        mFluid->advance(dt);
         mEmitted += mNozzle->emit(*mFluid, dt, pickVelocity);
         remaining -= dt;
         duration += dt;
@@ -103,18 +121,13 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
     // The rest of the pick's travel in this step carries the water field along with it.
     const double carry = (1.0 - mRate) * rock.dt;
     if (carry > 0.0) {
-        auto& p = mFluid->particles();
-        for (size_t i = 0; i < p.size(); ++i) {
-            p.x[i] += pickVelocity[0] * carry;
-            p.y[i] += pickVelocity[1] * carry;
-            p.z[i] += pickVelocity[2] * carry;
-        }
-        mNozzle->shift({pickVelocity[0] * carry, pickVelocity[1] * carry, pickVelocity[2] * carry});
         // The carry, and the rock's and the pick's walls over the whole step (the pick's wall is
-        // placed once per rock step: it moves f dt |v|, a micrometre, during the substeps).
-        const double speed = std::sqrt(pickVelocity[0] * pickVelocity[0] + pickVelocity[1] * pickVelocity[1] +
-                                       pickVelocity[2] * pickVelocity[2]);
-        mFluid->moved(speed * carry, rock.dt);
+        // placed once per rock step: it moves f dt |v|, a micrometre, during the substeps). Water
+        // the carry would push into the rock stays at the rock.
+        const std::array<double, 3> d{pickVelocity[0] * carry, pickVelocity[1] * carry,
+                                      pickVelocity[2] * carry};
+        mFluid->carry(d, rock.dt);
+        mNozzle->shift(d);
     }
 
     // The load, appended to the pick's.
@@ -150,13 +163,15 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
             inSteel += mPickWall.inSteel({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]},
                                          mScene.water.particleSpacing);
         mInPickMax = std::max(mInPickMax, inSteel);
-        // Water inside intact rock: in a live cell whose 26 neighbours are all live too.
+        // Water inside intact rock: in a live cell whose 26 neighbours are all live too, outside
+        // the pick's outline.
         const auto live = [&](const Ijk& c) {
             const uint32_t idx = rock.index->cellIndex(c);
             return idx != kNoIndex && rock.status[idx] == uint8_t(CellStatus::Active);
         };
         size_t inRock = 0;
         for (size_t i = 0; i < p.size(); ++i) {
+            if (mPickWall.inOutline({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]})) continue;
             const Ijk c{int(std::floor(p.x[i] / h)), int(std::floor(p.y[i] / h)),
                         int(std::floor(p.z[i] / h))};
             bool intact = true;

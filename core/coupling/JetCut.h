@@ -42,6 +42,8 @@ class JetCut {
   public:
     /// For the scene's jet (mode != "none") on a pick whose tip starts at `tip`.
     JetCut(const SceneDesc& scene, const Vec3& tip);
+    JetCut(const JetCut&) = delete; // the water's solid test refers to this object
+    JetCut& operator=(const JetCut&) = delete;
 
     /// Advances the water over one rock step of the rock's dt with the pick moving at `pickVelocity`
     /// (m/s) from tip position `tip`, and appends its load to rock.nodeLoads. `rockChanged` says
@@ -56,13 +58,18 @@ class JetCut {
     /// The most water particles found deeper than one spacing inside the pick's steel (sampled
     /// every 16 rock steps): water that went through the pick's wall.
     size_t particlesInPickMax() const { return mInPickMax; }
-    /// The most water particles found inside intact rock (a live cell among 26 live ones), sampled
-    /// likewise: water that went through the rock's wall.
+    /// The most water particles found inside intact rock (a live cell among 26 live ones, outside the
+    /// pick's outline), sampled likewise: water that went through the rock's wall.
     size_t particlesInRockMax() const { return mInRockMax; }
     /// Particles removed so far: out of the region of interest, and settled into a slow film
     /// (slower than 2 % of the free jet, farther than 4 mm from the aim point).
     size_t removedOutside() const { return mRemovedOutside; }
     size_t removedSettled() const { return mRemovedSettled; }
+    /// Particles stopped at the wall of the rock or the pick (sph/Fluid.h): spray that the walls'
+    /// pressure did not hold.
+    size_t stoppedAtWall() const { return mFluid->stoppedAtWall(); }
+    /// Particles the pick's face pushed ahead of it as it moved (PickWall::pushOut()).
+    size_t pushedByPick() const { return mPushedByPick; }
     size_t emitted() const { return mEmitted; } ///< particles the nozzle made, the buffer's included
     double waterTime() const { return mWaterTime; }
     /// Mean exit speed over the water's time so far, m/s (below the free jet's under back pressure).
@@ -84,8 +91,10 @@ class JetCut {
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;
     size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mRemovedOutside = 0,
-           mRemovedSettled = 0, mEmitted = 0;
+           mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0;
     double mWaterTime = 0;
+    const RockModel* mRock = nullptr; ///< the rock and tip of the current step, for the solid test
+    Vec3 mTip{0.0, 0.0, 0.0};
     double mBackPressure = 0, mBackPressureTime = 1e-6, mSpeedTime = 0;
 };
 

@@ -1,5 +1,6 @@
 #include "coupling/PickWall.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace jetpick {
@@ -44,6 +45,12 @@ bool PickWall::inSteel(const Vec3& p, double depth) const {
     return mPick->signedDistance(p, {0.0, 0.0, 0.0}, n) < -depth && !inBore(p);
 }
 
+bool PickWall::inOutline(const Vec3& p) const {
+    if (!mPick) return false;
+    Vec3 n;
+    return mPick->signedDistance(p, {0.0, 0.0, 0.0}, n) < 0.0 || inBore(p);
+}
+
 void PickWall::place(sph::WallParticles& wall, size_t first, const Vec3& tip, const Vec3& velocity) const {
     if (wall.size() != first + mOffset.size()) {
         wall.truncate(first);
@@ -58,6 +65,33 @@ void PickWall::place(sph::WallParticles& wall, size_t first, const Vec3& tip, co
         wall.vy[w] = velocity[1];
         wall.vz[w] = velocity[2];
     }
+}
+
+size_t PickWall::pushOut(sph::ParticleSet& water, double mass, const Vec3& tip, const Vec3& velocity,
+                         double& farthest) {
+    farthest = 0.0;
+    if (!mPick) return 0;
+    size_t pushed = 0;
+    for (size_t i = 0; i < water.size(); ++i) {
+        const Vec3 rel{water.x[i] - tip[0], water.y[i] - tip[1], water.z[i] - tip[2]};
+        Vec3 n;
+        const double sd = mPick->signedDistance(rel, {0.0, 0.0, 0.0}, n);
+        if (sd >= 0.0 || inBore(rel)) continue;
+        // Just outside the surface.
+        const double move = -sd * (1.0 + 1e-9) + 1e-12;
+        water.x[i] += move * n[0];
+        water.y[i] += move * n[1];
+        water.z[i] += move * n[2];
+        mImpulse[0] -= mass * (velocity[0] - water.vx[i]);
+        mImpulse[1] -= mass * (velocity[1] - water.vy[i]);
+        mImpulse[2] -= mass * (velocity[2] - water.vz[i]);
+        water.vx[i] = velocity[0];
+        water.vy[i] = velocity[1];
+        water.vz[i] = velocity[2];
+        farthest = std::max(farthest, move);
+        ++pushed;
+    }
+    return pushed;
 }
 
 void PickWall::accumulate(const sph::WcsphFluid& fluid, size_t first, double dt) {

@@ -40,12 +40,21 @@ class PickWall {
     /// Whether a point (relative to the tip) is deeper than `depth` inside the pick's steel, bore
     /// excluded: water there has passed through the wall.
     bool inSteel(const Vec3& p, double depth) const;
+    /// Whether a point (relative to the tip) is inside the pick's outline, steel or bore: no rock
+    /// is there, whatever cells the outline overlaps.
+    bool inOutline(const Vec3& p) const;
     /// Offsets of the wall particles from the tip, m.
     const std::vector<Vec3>& offsets() const { return mOffset; }
 
     /// Makes the entries from `first` on the pick's wall at tip position `tip`, moving at `velocity`.
     void place(sph::WallParticles& wall, size_t first, const Vec3& tip, const Vec3& velocity) const;
 
+    /// Pushes the water that the pick, placed at `tip` and moving at `velocity`, has moved onto
+    /// (inside its steel) out to the steel's surface along the normal, at the pick's velocity; the
+    /// pick takes the opposite of the water's momentum change. Returns the particles pushed and
+    /// sets `farthest` to the longest push, m.
+    size_t pushOut(sph::ParticleSet& water, double mass, const Vec3& tip, const Vec3& velocity,
+                   double& farthest);
     /// Adds the force of the water (N) on the entries from `first` on, times dt (s), to the impulse.
     void accumulate(const sph::WcsphFluid& fluid, size_t first, double dt);
     /// The mean force of the water on the pick over `duration` (s) since the last call, N.

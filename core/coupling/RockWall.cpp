@@ -111,6 +111,13 @@ void RockWall::follow(const RockModel& rock, sph::WallParticles& wall) const {
     }
 }
 
+bool inIntactRock(const RockModel& rock, double x, double y, double z) {
+    const double inv = 1.0 / rock.dynamics.voxel;
+    const uint32_t c =
+        rock.index->cellIndex({int(std::floor(x * inv)), int(std::floor(y * inv)), int(std::floor(z * inv))});
+    return c != kNoIndex && rock.status[c] == uint8_t(CellStatus::Active);
+}
+
 void RockWall::accumulate(const sph::WcsphFluid& fluid, double dt) {
     const auto& fx = fluid.wallForceX();
     const auto& fy = fluid.wallForceY();

@@ -31,6 +31,10 @@ struct Box {
     }
 };
 
+/// Whether the point (x, y, z) (m) is in a live cell of the rock: the solid behind the rock's wall
+/// (sph::WcsphFluid::setSolid). Safe to call from several threads.
+bool inIntactRock(const RockModel& rock, double x, double y, double z);
+
 class RockWall {
   public:
     /// Wall particles for water of particle spacing `spacing` and kernel support `reach`, m.

@@ -13,8 +13,9 @@ namespace jetpick {
 namespace {
 
 /// A rigid plate under z = 0: three layers of wall particles on the particle lattice over the disc
-/// of radius r, owner 0.
+/// of radius r, owner 0, and the disc under z = 0 as the solid behind them.
 void addPlate(sph::WcsphFluid& fluid, double r, double dx) {
+    fluid.setSolid([r2 = r * r](double x, double y, double z) { return z < 0.0 && x * x + y * y < r2; });
     const int m = int(std::ceil(r / dx));
     for (int i = -m; i < m; ++i)
         for (int j = -m; j < m; ++j) {
@@ -53,11 +54,9 @@ JetPlateResult runJetPlate(const SceneDesc& scene, double pressure, double plate
         fluid.computeRates();
         nozzle.constrain(fluid);
         const double dt = fluid.stableTimeStep();
-        // Force and axis pressure of this step.
-        double fz = 0, axisP = 0;
+        // Axis pressure of this step.
+        double axisP = 0;
         size_t axisCount = 0;
-        const auto& w = fluid.wall();
-        for (size_t k = 0; k < w.size(); ++k) fz += fluid.wallForceZ()[k];
         // The stagnation point: the water within R/4 of the axis and one spacing of the plate.
         const auto& p = fluid.particles();
         for (size_t k = 0; k < p.size(); ++k)
@@ -68,14 +67,17 @@ JetPlateResult runJetPlate(const SceneDesc& scene, double pressure, double plate
         if (axisCount) axisP /= double(axisCount);
         // The water pushes the plate down: report the magnitude.
         if (t >= impact && t < impact + unit) r.hammerPressure = std::max(r.hammerPressure, axisP);
+        r.particleSteps += double(fluid.particles().size());
+        r.particlesMax = std::max(r.particlesMax, fluid.particles().size());
+        fluid.advance(dt);
+        // The force of the step, the stops at the plate included.
+        double fz = 0;
+        for (const double f : fluid.wallForceZ()) fz += f;
         if (t >= r.averageFrom) {
             forceSum += -fz * dt;
             pressureSum += axisP * dt;
             weight += dt;
         }
-        r.particleSteps += double(fluid.particles().size());
-        r.particlesMax = std::max(r.particlesMax, fluid.particles().size());
-        fluid.advance(dt);
         nozzle.emit(fluid, dt, {0.0, 0.0, 0.0});
         fluid.removeOutside({-keep, -keep, -2.0 * dx},
                             {keep, keep, scene.jet.standoff + (nd.bufferLayers + 2) * dx});
@@ -205,6 +207,7 @@ JetBlockResult runJetOnBlock(const SceneDesc& scene, double pressure, double len
 
     RockWall wall(dx, fluid.kernel().support());
     const Box region{{-8 * h, -8 * h, -6 * h}, {8 * h, 8 * h, h}};
+    fluid.setSolid([&rock](double x, double y, double z) { return inIntactRock(*rock, x, y, z); });
     wall.rebuild(*rock, region, fluid.wall());
     r.wallParticles = fluid.wall().size();
 
@@ -219,8 +222,8 @@ JetBlockResult runJetOnBlock(const SceneDesc& scene, double pressure, double len
         while (remaining > 0.0) {
             fluid.computeRates();
             const double dt = std::min(fluid.stableTimeStep(), remaining);
-            wall.accumulate(fluid, dt);
             fluid.advance(dt);
+            wall.accumulate(fluid, dt);
             remaining -= dt;
             duration += dt;
             ++r.waterSteps;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 
@@ -93,12 +94,10 @@ struct Sums {
 struct Constants {
     Kernel kernel;
     double h, invH, eta2, tiny, alpha, beta, mass;
-    double repel = 0, core2 = 0, coreCapInv = 0; ///< wall pairs: D / m, r0^2, 1 / (0.8 r0)
-    bool waterIsSelf = true;                     ///< wall pairs: which side of the pair is the water
 };
 
 /// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out.
-template <KernelKind K, bool Masked, bool Wall>
+template <KernelKind K, bool Masked>
 [[gnu::always_inline]] inline void addPairs(const Self& s, const Neighbours& n, size_t j, size_t end,
                                             const Constants& k, Sums<VecD>& sum) {
     using T = VecD;
@@ -111,13 +110,9 @@ template <KernelKind K, bool Masked, bool Wall>
     // keeps the self pair finite (its terms all carry x_ij = 0).
     const T rinv = lanes::rsqrt(T(r2 + k.tiny));
     T f = k.kernel.gradientFactorAt<K>(T(r2 * rinv * k.invH));
-    T r2core = r2; // r^2 for the wall's core, out of reach on masked lanes
     if constexpr (Masked) {
         const VecD lane = {0, 1, 2, 3, 4, 5, 6, 7};
-        const auto valid = lane + double(j) < double(end);
-        f = valid ? f : VecD{};
-        const T far = r2 + 1e300;
-        r2core = valid ? r2 : far;
+        f = lane + double(j) < double(end) ? f : VecD{};
     } else {
         (void)end;
     }
@@ -133,18 +128,7 @@ template <KernelKind K, bool Masked, bool Wall>
     const T viscous = (-k.alpha * 0.5 * (s.c + lanes::load<T>(n.c + j)) * mu + k.beta * mu * mu) *
                       (0.5 * (s.invRho + lanes::load<T>(n.invRho + j)));
     const T pi = vdotx < 0.0 ? viscous : T{};
-    T coef = (s.pr + lanes::load<T>(n.pr + j) + pi) * f;
-    if constexpr (Wall) {
-        // The hard core of a wall particle: D ((r0/rc)^12 - (r0/rc)^4) / rc inside r0, outward,
-        // with rc = max(r, 0.8 r0): the force stops growing at 0.8 r0 (see computeRates).
-        const T cap = rinv * 0.0 + k.coreCapInv;
-        const T rcinv = lanes::vmin(rinv, cap);
-        const T q2 = k.core2 * rcinv * rcinv, q4 = q2 * q2, q12 = q4 * q4 * q4;
-        const T core = k.repel * (q12 - q4) * rcinv * rinv;
-        // Only water without pressure (spray) feels it: compressed water is held by the pressure.
-        const T waterPr = k.waterIsSelf ? T(lanes::load<T>(n.pr + j) * 0.0 + s.pr) : lanes::load<T>(n.pr + j);
-        coef -= (r2core < k.core2) & (waterPr <= 0.0) ? core : T{};
-    }
+    const T coef = (s.pr + lanes::load<T>(n.pr + j) + pi) * f;
     sum.ax -= coef * dx;
     sum.ay -= coef * dy;
     sum.az -= coef * dz;
@@ -153,7 +137,7 @@ template <KernelKind K, bool Masked, bool Wall>
 
 /// Particle i's sums over its nine neighbour ranges, eight lanes at a time; returns the pairs
 /// evaluated.
-template <KernelKind K, bool Wall>
+template <KernelKind K>
 size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const Neighbours& neighbours,
                    const Constants& constants, Sums<VecD>& sums) {
     // Local copies: the sums stay in registers and the array pointers need no reload after each
@@ -166,8 +150,8 @@ size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t first = range[0], last = range[1];
         size_t j = first;
-        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addPairs<K, false, Wall>(s, nb, j, last, k, v);
-        if (j < last) addPairs<K, true, Wall>(s, nb, j, last, k, v);
+        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addPairs<K, false>(s, nb, j, last, k, v);
+        if (j < last) addPairs<K, true>(s, nb, j, last, k, v);
         pairs += last - first;
     }
     sums = v;
@@ -207,24 +191,6 @@ void WcsphFluid::computeRates() {
     // that lifts the film off the wall).
     Constants kWall = k;
     kWall.alpha = kWall.beta = 0.0;
-    // Spray (density at the floor, pressure at the cavitation floor) meets a wall with no pressure
-    // to push it back and would fly through a wall one support thick. A hard core stops it: a
-    // Lennard-Jones-like force (Monaghan 1994) inside r0 = dx / 2 of a wall particle, with
-    // D = c0^2 / 20: its potential, about D (r0/r)^11 / 11, passes the kinetic energy per mass of
-    // an 800 m/s jet (3.2e5 J/kg) at r = 0.7 r0. Water at rest on a wall sits about dx from it
-    // and never feels the core, and only water at or below zero pressure feels it at all. Known
-    // cost: the thin film far out on the jet-plate's plate is at zero pressure too, the core lifts
-    // it, and the plate gets 8 % more than rho A v^2 (verify jet-plate fails its 5 %); a core of
-    // 0.3 dx let spray into the rock again (244 of 3700 particles). Open (docs/decisions.md). The force stops
-    // growing inside 0.8 r0, at 12 D / r0 (1.6e10 m/s^2 for 0.25 mm water), so that water squeezed between
-    // two walls (the pick and the rock it presses) cannot drive the step to nothing; the work to go from 0.8
-    // r0 to a wall particle is still 1.6e6 J/kg, the kinetic energy of water at 1800 m/s. Pair by pair, equal
-    // and opposite, like the rest of the wall force.
-    kWall.core2 = 0.25 * mParams.spacing * mParams.spacing;
-    kWall.repel = 0.05 * eos.c * eos.c / mMass;
-    kWall.coreCapInv = 1.0 / (0.8 * 0.5 * mParams.spacing);
-    Constants kWallSide = kWall; // the same pairs summed from the wall's side
-    kWallSide.waterIsSelf = false;
     const bool wendland = mKernel.kind == KernelKind::WendlandC2;
 
     // Sort the water by cell; sort the wall particles within reach into the same cells.
@@ -302,12 +268,11 @@ void WcsphFluid::computeRates() {
                      g.vz[i], g.rho[i], g.pr[i], g.c[i],  g.invRho[i]};
         Sums<VecD> v;
         const uint32_t cell = fluidCell[i];
-        pairs += wendland ? sumParticle<KernelKind::WendlandC2, false>(s, mCells, cell, fluidNb, k, v)
-                          : sumParticle<KernelKind::CubicSpline, false>(s, mCells, cell, fluidNb, k, v);
+        pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mCells, cell, fluidNb, k, v)
+                          : sumParticle<KernelKind::CubicSpline>(s, mCells, cell, fluidNb, k, v);
         if (nw > 0)
-            pairs += wendland
-                         ? sumParticle<KernelKind::WendlandC2, true>(s, mWallCells, cell, wallNb, kWall, v)
-                         : sumParticle<KernelKind::CubicSpline, true>(s, mWallCells, cell, wallNb, kWall, v);
+            pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mWallCells, cell, wallNb, kWall, v)
+                              : sumParticle<KernelKind::CubicSpline>(s, mWallCells, cell, wallNb, kWall, v);
         // Combine.
         mDrho[i] = k.mass * lanes::sum(v.drho) - diffusionScale * lanes::sum(v.diffusion);
         mAx[i] = k.mass * lanes::sum(v.ax);
@@ -324,10 +289,8 @@ void WcsphFluid::computeRates() {
         const Self s{wg.x[w],  wg.y[w],   wg.z[w],  wg.vx[w], wg.vy[w],
                      wg.vz[w], wg.rho[w], wg.pr[w], wg.c[w],  wg.invRho[w]};
         Sums<VecD> v;
-        pairs +=
-            wendland
-                ? sumParticle<KernelKind::WendlandC2, true>(s, mCells, wallCell[w], fluidNb, kWallSide, v)
-                : sumParticle<KernelKind::CubicSpline, true>(s, mCells, wallCell[w], fluidNb, kWallSide, v);
+        pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mCells, wallCell[w], fluidNb, kWall, v)
+                          : sumParticle<KernelKind::CubicSpline>(s, mCells, wallCell[w], fluidNb, kWall, v);
         const size_t o = mActive[mWallCells.order()[w]];
         mWallFx[o] = k.mass * k.mass * lanes::sum(v.ax);
         mWallFy[o] = k.mass * k.mass * lanes::sum(v.ay);
@@ -365,22 +328,105 @@ double WcsphFluid::stableTimeStep() const {
 void WcsphFluid::advance(double dt) {
     ParticleSet& p = mParticles;
     const size_t n = p.size();
+    const bool solid = bool(mSolid);
+    mEntered.assign(solid ? n : 0, 0);
     double v2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : v2)
     for (size_t i = 0; i < n; ++i) {
         p.vx[i] += mAx[i] * dt;
         p.vy[i] += mAy[i] * dt;
         p.vz[i] += mAz[i] * dt;
-        p.x[i] += p.vx[i] * dt;
-        p.y[i] += p.vy[i] * dt;
-        p.z[i] += p.vz[i] * dt;
+        const double x = p.x[i] + p.vx[i] * dt, y = p.y[i] + p.vy[i] * dt, z = p.z[i] + p.vz[i] * dt;
+        // A move that would end in a solid does not happen (the stop below).
+        if (solid && mSolid(x, y, z)) {
+            mEntered[i] = 1;
+        } else {
+            p.x[i] = x;
+            p.y[i] = y;
+            p.z[i] = z;
+        }
         v2 = std::max(v2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
         // Spray: below 0.9 rho0 the density stops falling (p is at the cavitation floor long
         // before; p/rho^2 would grow without bound and pull the spray into clumps).
         p.rho[i] = std::max(p.rho[i] + mDrho[i] * dt, mMinDensity);
         p.energy[i] += mDe[i] * dt;
     }
+    // The stops, in particle order (the same on any thread count): each takes (some of) the velocity
+    // of its nearest wall particle, which takes the opposite impulse.
+    if (solid) {
+        const std::vector<uint32_t>& cell = mCells.sortedCell();
+        const bool energy = mParams.eos.needsEnergy();
+        for (size_t i = 0; i < n; ++i) {
+            if (!mEntered[i]) continue;
+            double best = std::numeric_limits<double>::infinity();
+            size_t nearest = 0;
+            for (const auto& range : mWallCells.neighbourRanges(cell[i]))
+                for (uint32_t f = range[0]; f < range[1]; ++f) {
+                    const double dx = mWallG.x[f] - p.x[i], dy = mWallG.y[f] - p.y[i],
+                                 dz = mWallG.z[f] - p.z[i];
+                    const double r2 = dx * dx + dy * dy + dz * dz;
+                    if (r2 < best) {
+                        best = r2;
+                        nearest = mActive[mWallCells.order()[f]];
+                    }
+                }
+            if (best == std::numeric_limits<double>::infinity()) {
+                // No wall within reach to take an impulse: the particle keeps its velocity.
+                ++mStopped;
+                continue;
+            }
+            const size_t w = nearest;
+            const std::array<double, 3> wall{mWall.vx[w], mWall.vy[w], mWall.vz[w]};
+            const std::array<double, 3> from{p.x[i], p.y[i], p.z[i]}, before{p.vx[i], p.vy[i], p.vz[i]};
+            // Axis by axis: a component whose move alone ends in the solid takes the wall's; the
+            // others slide on (free slip on the faces of the rock's cells and of a plate). If the
+            // slide still ends in the solid (a corner, a slanted face), a full stop.
+            std::array<double, 3> v = before;
+            for (size_t a = 0; a < 3; ++a) {
+                std::array<double, 3> trial = from;
+                trial[a] += v[a] * dt;
+                if (mSolid(trial[0], trial[1], trial[2])) v[a] = wall[a];
+            }
+            std::array<double, 3> to{from[0] + v[0] * dt, from[1] + v[1] * dt, from[2] + v[2] * dt};
+            if (mSolid(to[0], to[1], to[2])) {
+                v = wall;
+                to = from;
+            }
+            // The water's force on the wall over the step: minus its own momentum change.
+            mWallFx[w] -= mMass * (v[0] - before[0]) / dt;
+            mWallFy[w] -= mMass * (v[1] - before[1]) / dt;
+            mWallFz[w] -= mMass * (v[2] - before[2]) / dt;
+            if (energy) {
+                double lost = 0;
+                for (size_t a = 0; a < 3; ++a)
+                    lost += 0.5 * ((before[a] - wall[a]) * (before[a] - wall[a]) -
+                                   (v[a] - wall[a]) * (v[a] - wall[a]));
+                p.energy[i] += lost;
+            }
+            p.x[i] = to[0];
+            p.y[i] = to[1];
+            p.z[i] = to[2];
+            p.vx[i] = v[0];
+            p.vy[i] = v[1];
+            p.vz[i] = v[2];
+            ++mStopped;
+        }
+    }
     mDrift += (std::sqrt(v2) + mWallSpeed) * dt;
+}
+
+void WcsphFluid::carry(const std::array<double, 3>& d, double wallTime) {
+    ParticleSet& p = mParticles;
+    const bool solid = bool(mSolid);
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < p.size(); ++i) {
+        const double x = p.x[i] + d[0], y = p.y[i] + d[1], z = p.z[i] + d[2];
+        if (solid && mSolid(x, y, z)) continue;
+        p.x[i] = x;
+        p.y[i] = y;
+        p.z[i] = z;
+    }
+    moved(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), wallTime);
 }
 
 FluidTotals WcsphFluid::totals() const {

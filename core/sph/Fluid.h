@@ -30,7 +30,17 @@
 // same pair terms from its side, so the force on it is exactly the opposite of what it exerts on the water;
 // its `owner` (a rock cell, a plate) collects the force.
 //
-// A step is: computeRates(); external forces add to the accelerations; advance(dt).
+// The solids behind the walls (setSolid()): a particle that a step would carry from outside into a
+// solid stops at the wall instead. It keeps its position plus the nearest wall particle's motion
+// over the step and takes that particle's velocity, and that particle takes the opposite impulse
+// (its force over the step), so momentum is kept to round-off; the kinetic energy lost in the
+// wall's frame becomes internal energy where the EOS carries it. The pressure of the walls stops
+// the water; this stops spray, whose pressure is at the cavitation floor and which nothing else
+// would hold back (stoppedAtWall() counts them). Where no wall particle is within reach, the
+// solid has no wall to take the impulse and the particle moves on.
+//
+// A step is: computeRates(); external forces add to the accelerations; advance(dt). The wall
+// forces of a step are complete after advance().
 // computeRates() sorts the particles by cell first, so indices are valid from one computeRates()
 // to the next. Wall particles keep their order.
 //
@@ -43,6 +53,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace jetpick::sph {
@@ -123,6 +134,11 @@ class WcsphFluid {
     /// walls by at most their speed times `wallTime` (s) plus `distance`.
     void moved(double distance, double wallTime) { mDrift += distance + mWallSpeed * wallTime; }
 
+    /// Moves every particle by d (m) without changing its velocity, except those it would carry
+    /// into a solid from outside, which stay; then declares the move with the walls' motion over
+    /// `wallTime` (s), as moved() does.
+    void carry(const std::array<double, 3>& d, double wallTime);
+
     /// The wall particles that can meet the water until the next computeRates(): those within one
     /// support plus a margin of a water particle when the list was drawn. Wall forces are zero
     /// on the others.
@@ -141,7 +157,8 @@ class WcsphFluid {
     const std::vector<double>& pressure() const { return mPressure; } ///< Pa, of the last rates
 
     /// Force of the water on each wall particle (N) and its pressure (Pa), in the wall's order;
-    /// zero for wall particles out of the water's reach.
+    /// zero for wall particles out of the water's reach. The forces include the stops of the
+    /// following advance().
     const std::vector<double>& wallForceX() const { return mWallFx; }
     const std::vector<double>& wallForceY() const { return mWallFy; }
     const std::vector<double>& wallForceZ() const { return mWallFz; }
@@ -157,13 +174,21 @@ class WcsphFluid {
         mAx[i] = mAy[i] = mAz[i] = mDrho[i] = mDe[i] = 0.0;
     }
 
+    /// Whether a point (m) is inside a solid behind the walls; called from several threads at
+    /// once. Empty: no solid test (the walls' pressure alone holds the water).
+    using SolidTest = std::function<bool(double, double, double)>;
+    void setSolid(SolidTest inside) { mSolid = std::move(inside); }
+    /// Particles stopped at a wall by advance() so far.
+    size_t stoppedAtWall() const { return mStopped; }
+
     /// Removes the particles outside the box [lo, hi] (m); returns how many.
     size_t removeOutside(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 
     /// The stable step for the current state and accelerations, s.
     double stableTimeStep() const;
 
-    /// Moves the particles by dt with the current rates.
+    /// Moves the particles by dt with the current rates; stops those that would enter a solid, and
+    /// adds their impulses to the wall forces.
     void advance(double dt);
 
     FluidTotals totals() const;
@@ -217,6 +242,9 @@ class WcsphFluid {
     std::vector<double> mPressure, mAx, mAy, mAz, mDrho, mDe;
     double mMaxSound = 0;
     size_t mPairs = 0;
+    SolidTest mSolid;
+    std::vector<uint8_t> mEntered; ///< of the last advance(): particles that would have entered a solid
+    size_t mStopped = 0;
 };
 
 } // namespace jetpick::sph
