@@ -47,8 +47,8 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     mFluid->setSolid([this, region](double x, double y, double z) {
         const Vec3 rel{x - mTip[0], y - mTip[1], z - mTip[2]};
         if (!mRock || !region.contains(rel)) return false;
-        if (mPickWall.inOutline(rel)) return mPickWall.inSteel(rel, 0.0);
-        return inIntactRock(*mRock, x, y, z);
+        const PickWall::Where w = mPickWall.where(rel);
+        return w == PickWall::Where::Outside ? inIntactRock(*mRock, x, y, z) : w == PickWall::Where::Steel;
     });
 }
 

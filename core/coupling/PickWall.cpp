@@ -45,10 +45,10 @@ bool PickWall::inSteel(const Vec3& p, double depth) const {
     return mPick->signedDistance(p, {0.0, 0.0, 0.0}, n) < -depth && !inBore(p);
 }
 
-bool PickWall::inOutline(const Vec3& p) const {
-    if (!mPick) return false;
-    Vec3 n;
-    return mPick->signedDistance(p, {0.0, 0.0, 0.0}, n) < 0.0 || inBore(p);
+PickWall::Where PickWall::where(const Vec3& p) const {
+    if (!mPick) return Where::Outside;
+    if (inBore(p)) return Where::Bore;
+    return mPick->contains(p, {0.0, 0.0, 0.0}) ? Where::Steel : Where::Outside;
 }
 
 void PickWall::place(sph::WallParticles& wall, size_t first, const Vec3& tip, const Vec3& velocity) const {
@@ -71,12 +71,19 @@ size_t PickWall::pushOut(sph::ParticleSet& water, double mass, const Vec3& tip, 
                          double& farthest) {
     farthest = 0.0;
     if (!mPick) return 0;
+    // Which particles are in the steel (in parallel); the pushes in order, so that the impulse's
+    // sum does not depend on the thread count.
+    std::vector<uint8_t> inside(water.size(), 0);
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < water.size(); ++i)
+        inside[i] = inSteel({water.x[i] - tip[0], water.y[i] - tip[1], water.z[i] - tip[2]});
     size_t pushed = 0;
     for (size_t i = 0; i < water.size(); ++i) {
+        if (!inside[i]) continue;
         const Vec3 rel{water.x[i] - tip[0], water.y[i] - tip[1], water.z[i] - tip[2]};
         Vec3 n;
         const double sd = mPick->signedDistance(rel, {0.0, 0.0, 0.0}, n);
-        if (sd >= 0.0 || inBore(rel)) continue;
+        if (sd >= 0.0) continue;
         // Just outside the surface.
         const double move = -sd * (1.0 + 1e-9) + 1e-12;
         water.x[i] += move * n[0];

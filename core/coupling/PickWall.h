@@ -40,9 +40,12 @@ class PickWall {
     /// Whether a point (relative to the tip) is deeper than `depth` inside the pick's steel, bore
     /// excluded: water there has passed through the wall.
     bool inSteel(const Vec3& p, double depth) const;
-    /// Whether a point (relative to the tip) is inside the pick's outline, steel or bore: no rock
-    /// is there, whatever cells the outline overlaps.
-    bool inOutline(const Vec3& p) const;
+    /// Where a point (relative to the tip) is: outside the pick's outline, in its bore, or in its
+    /// steel. Inside the outline (steel or bore) no rock is, whatever cells the outline overlaps.
+    enum class Where { Outside, Bore, Steel };
+    Where where(const Vec3& p) const;
+    bool inSteel(const Vec3& p) const { return where(p) == Where::Steel; }
+    bool inOutline(const Vec3& p) const { return where(p) != Where::Outside; }
     /// Offsets of the wall particles from the tip, m.
     const std::vector<Vec3>& offsets() const { return mOffset; }
 

@@ -41,23 +41,32 @@ PickGeometry::PickGeometry(const PickShape& s) : mShape(s) {
     mVertex[4] = {mVertex[3].t, 0.0};
 }
 
+double PickGeometry::profileRadius(double t) const {
+    const double R = mShape.noseRadius;
+    if (t < -R || t > mVertex[3].t) return -1.0;
+    if (t <= mVertex[0].t) return std::sqrt(std::max(R * R - t * t, 0.0));
+    if (t <= mVertex[1].t)
+        return mVertex[0].rho +
+               (t - mVertex[0].t) * (mVertex[1].rho - mVertex[0].rho) / (mVertex[1].t - mVertex[0].t);
+    if (t < mVertex[2].t)
+        return mVertex[1].rho +
+               (t - mVertex[1].t) * (mVertex[2].rho - mVertex[1].rho) / (mVertex[2].t - mVertex[1].t);
+    return mVertex[2].rho;
+}
+
+bool PickGeometry::contains(const Vec3& p, const Vec3& tip) const {
+    const Vec3 rel = {p[0] - tip[0], p[1] - tip[1], p[2] - tip[2] - mShape.noseRadius};
+    const double t = rel[0] * mAxis[0] + rel[1] * mAxis[1] + rel[2] * mAxis[2];
+    const double rho2 = rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2] - t * t;
+    const double radius = profileRadius(t);
+    // The inside test of profileDistance() (a point on the surface may fall either way).
+    return radius >= 0.0 && std::sqrt(std::max(rho2, 0.0)) <= radius;
+}
+
 double PickGeometry::profileDistance(double t, double rho, double& nt, double& nrho) const {
     const double R = mShape.noseRadius;
     // Inside test: t within the solid's length and rho under the profile radius.
-    double radius;
-    if (t < -R || t > mVertex[3].t) {
-        radius = -1.0;
-    } else if (t <= mVertex[0].t) {
-        radius = std::sqrt(std::max(R * R - t * t, 0.0));
-    } else if (t <= mVertex[1].t) {
-        radius = mVertex[0].rho +
-                 (t - mVertex[0].t) * (mVertex[1].rho - mVertex[0].rho) / (mVertex[1].t - mVertex[0].t);
-    } else if (t < mVertex[2].t) {
-        radius = mVertex[1].rho +
-                 (t - mVertex[1].t) * (mVertex[2].rho - mVertex[1].rho) / (mVertex[2].t - mVertex[1].t);
-    } else {
-        radius = mVertex[2].rho;
-    }
+    const double radius = profileRadius(t);
     const bool inside = rho <= radius;
 
     // Nearest boundary point: the nose arc, then the four segments.

@@ -41,6 +41,10 @@ class PickGeometry {
     /// nearest surface point (the gradient of the distance).
     double signedDistance(const Vec3& p, const Vec3& tip, Vec3& normal) const;
 
+    /// Whether the world point p is inside the pick whose tip is at `tip` (signedDistance() < 0,
+    /// without the nearest-point search).
+    bool contains(const Vec3& p, const Vec3& tip) const;
+
     /// Signed distance in the meridian plane (t, rho >= 0), and the outward normal (nt, nrho).
     double profileDistance(double t, double rho, double& nt, double& nrho) const;
 
@@ -59,6 +63,9 @@ class PickGeometry {
     const std::array<Vertex, 5>& profile() const { return mVertex; }
 
   private:
+    /// The profile's radius at axial position t, or -1 beyond the solid's length.
+    double profileRadius(double t) const;
+
     PickShape mShape;
     Vec3 mAxis{};
     /// mVertex[0] tangent point of nose and cone, [1] end of the carbide cone, [2] end of the
