@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 using namespace jetpick;
 
@@ -263,6 +264,52 @@ TEST_CASE("water thrown at the pick stays out of its steel and pushes it, equal 
     }
     for (size_t a = 0; a < 3; ++a)
         CHECK(culled.force[a] == Approx(full.force[a]).epsilon(1e-10).margin(1e-12));
+}
+
+TEST_CASE("the pick pushes the water at its face out ahead of it, equal and opposite", "[coupling][pick]") {
+    SceneDesc s;
+    s.jet.mode = "JCP";
+    const JetLayout L = jetLayout(s);
+    const PickGeometry pick(pickShapeFromScene(s.pick));
+    const double dx = s.water.particleSpacing;
+    PickWall wall(pick, L, {{-4e-3, -4e-3, -1e-3}, {5e-3, 4e-3, 6e-3}}, dx, 3 * dx);
+    // Water just inside the steel (the pick moved onto it), and some outside and in the bore.
+    const Vec3 tip{2e-3, 1e-3, -5e-3}, velocity{10.0, 0.0, 0.0};
+    sph::ParticleSet water;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-3e-3, 3e-3), depth(0.0, 20e-6);
+    size_t inSteel = 0;
+    while (water.size() < 400) {
+        Vec3 p{u(rng), u(rng), u(rng) + 3e-3}, n;
+        const double d = pick.signedDistance(p, {0.0, 0.0, 0.0}, n);
+        if (std::abs(d) > 0.5e-3) continue;
+        const double move = (water.size() % 2 == 0 ? -depth(rng) : depth(rng)) - d; // onto a thin shell
+        for (size_t a = 0; a < 3; ++a) p[a] += move * n[a];
+        inSteel += wall.inSteel(p);
+        water.append(tip[0] + p[0], tip[1] + p[1], tip[2] + p[2], -30.0, 5.0, 20.0, 1000.0, 0.0);
+    }
+    REQUIRE(inSteel > 100);
+    const double mass = 1e-8;
+    std::array<double, 3> before{0, 0, 0}, after{0, 0, 0};
+    for (size_t i = 0; i < water.size(); ++i) {
+        before[0] += mass * water.vx[i];
+        before[1] += mass * water.vy[i];
+        before[2] += mass * water.vz[i];
+    }
+    double farthest = 0;
+    CHECK(wall.pushOut(water, mass, tip, velocity, farthest) == inSteel);
+    CHECK(farthest <= 20e-6 + 1e-9);
+    for (size_t i = 0; i < water.size(); ++i) {
+        const Vec3 rel{water.x[i] - tip[0], water.y[i] - tip[1], water.z[i] - tip[2]};
+        CHECK_FALSE(wall.inSteel(rel));
+        after[0] += mass * water.vx[i];
+        after[1] += mass * water.vy[i];
+        after[2] += mass * water.vz[i];
+    }
+    // The pick's impulse is the opposite of the water's momentum change.
+    const Vec3 impulse = wall.meanForce(1.0);
+    for (size_t a = 0; a < 3; ++a) CHECK(impulse[a] == Approx(-(after[a] - before[a])).epsilon(1e-12));
+    CHECK(after[0] == Approx(before[0] + mass * double(inSteel) * (10.0 + 30.0)).epsilon(1e-12));
 }
 
 TEST_CASE("no water passes through intact rock at the presets' particle-to-cell ratios", "[coupling][leak]") {

@@ -118,6 +118,28 @@ TEST_CASE("pick signed distance against a brute-force sampled boundary", "[pick]
     }
 }
 
+TEST_CASE("the pick's inside test agrees with the sign of its distance", "[pick]") {
+    const PickGeometry g = defaultPick();
+    const Vec3 tip{1 * mm, -2 * mm, 3 * mm};
+    std::mt19937 rng(7);
+    // Points around the nose and the cone, where the water meets the pick, and far up the body.
+    std::uniform_real_distribution<double> near(-4 * mm, 4 * mm), far(-30 * mm, 30 * mm);
+    size_t inside = 0, checked = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const bool close = i % 2 == 0;
+        const Vec3 p{tip[0] + (close ? near(rng) : far(rng)), tip[1] + (close ? near(rng) : far(rng)),
+                     tip[2] + (close ? near(rng) + 3 * mm : far(rng) + 30 * mm)};
+        Vec3 n;
+        const double d = g.signedDistance(p, tip, n);
+        if (std::abs(d) < 1e-12) continue; // on the surface either answer is right
+        CHECK(g.contains(p, tip) == (d < 0.0));
+        inside += d < 0.0;
+        ++checked;
+    }
+    CHECK(inside > checked / 10);
+    CHECK(inside < checked - checked / 10);
+}
+
 TEST_CASE("pick box below a height contains the clipped surface", "[pick]") {
     const PickGeometry g = defaultPick();
     Vec3 lo, hi;
