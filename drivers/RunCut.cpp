@@ -238,6 +238,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             {"particles_final", jet->fluid().particles().size()},
             {"particles_removed_outside", jet->removedOutside()},
             {"particles_removed_settled", jet->removedSettled()},
+            {"particles_removed_squeezed", jet->removedSqueezed()},
             {"wall_particles_final", jet->wallParticles()},
             {"water_steps", jet->waterSteps()},
             {"water_time_s", jet->waterTime()},

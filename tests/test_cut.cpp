@@ -130,7 +130,8 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     CHECK(cut.jet()->peakParticles() > 0);
     // Every particle made is live or was removed.
     const JetCut& j = *cut.jet();
-    CHECK(j.emitted() == j.fluid().particles().size() + j.removedOutside() + j.removedSettled());
+    CHECK(j.emitted() ==
+          j.fluid().particles().size() + j.removedOutside() + j.removedSettled() + j.removedSqueezed());
     CHECK(j.particlesInPickMax() == 0);
     CHECK(j.particlesInRockMax() == 0);
     CHECK(cut.jet()->wallParticles() > 0);

@@ -16,6 +16,9 @@ Vec3 plus(const Vec3& a, const Vec3& b) {
 
 /// Half-size of the region around the aim point where the water lives and the rock is its wall.
 constexpr double kRegion = 8e-3;
+/// How far the region reaches behind the tip or the aim point, whichever is farther back: the
+/// water behind it runs off along the cut groove, where the pick no longer cuts.
+constexpr double kBehind = 4e-3;
 /// Water slower than this fraction of the free jet's speed and farther than kSettledDistance
 /// from the aim point has settled into a film: it is removed.
 constexpr double kSettledSpeed = 0.02;
@@ -56,7 +59,7 @@ Box JetCut::waterRegion() const {
     const Vec3& aim = mLayout.aim;
     const Vec3& exit = mLayout.exit;
     const double d = mScene.pick.depth;
-    return {{std::min(aim[0], 0.0) - kRegion, aim[1] - kRegion, -kRegion},
+    return {{std::min(aim[0], 0.0) - kBehind, aim[1] - kRegion, -kRegion},
             {std::max(aim[0], exit[0]) + kRegion, aim[1] + kRegion, std::max(exit[2], d) + 2e-3}};
 }
 
@@ -79,10 +82,20 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
     mRock = &rock;
     mTip = tip;
     // The pick has moved by one step onto the water at its face: that water goes ahead of it.
+    // Water that lands in the rock was caught where the pick presses the rock: it is squeezed
+    // out of the closing gap, which the cells cannot resolve, and removed.
     {
         double farthest = 0;
-        mPushedByPick += mPickWall.pushOut(mFluid->particles(), mFluid->mass(), tip, pickVelocity, farthest);
+        auto& p = mFluid->particles();
+        mPushedByPick += mPickWall.pushOut(p, mFluid->mass(), tip, pickVelocity, farthest, &mPushed);
         mFluid->moved(farthest, 0.0);
+        std::vector<uint8_t> caught(p.size(), 0);
+        size_t any = 0;
+        for (const uint32_t i : mPushed) {
+            caught[i] = inIntactRock(rock, p.x[i], p.y[i], p.z[i]);
+            any += caught[i];
+        }
+        if (any) mRemovedSqueezed += p.eraseFlagged(caught);
     }
 
     // Water substeps over f of the rock step; the nozzle moves with the pick meanwhile.

@@ -65,6 +65,8 @@ class JetCut {
     /// (slower than 2 % of the free jet, farther than 4 mm from the aim point).
     size_t removedOutside() const { return mRemovedOutside; }
     size_t removedSettled() const { return mRemovedSettled; }
+    /// Particles removed because the pick's push put them in the rock: caught between the two.
+    size_t removedSqueezed() const { return mRemovedSqueezed; }
     /// Particles stopped at the wall of the rock or the pick (sph/Fluid.h): spray that the walls'
     /// pressure did not hold.
     size_t stoppedAtWall() const { return mFluid->stoppedAtWall(); }
@@ -91,7 +93,8 @@ class JetCut {
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;
     size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mRemovedOutside = 0,
-           mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0;
+           mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0, mRemovedSqueezed = 0;
+    std::vector<uint32_t> mPushed; ///< scratch: the particles the pick pushed in this step
     double mWaterTime = 0;
     const RockModel* mRock = nullptr; ///< the rock and tip of the current step, for the solid test
     Vec3 mTip{0.0, 0.0, 0.0};

@@ -68,8 +68,9 @@ void PickWall::place(sph::WallParticles& wall, size_t first, const Vec3& tip, co
 }
 
 size_t PickWall::pushOut(sph::ParticleSet& water, double mass, const Vec3& tip, const Vec3& velocity,
-                         double& farthest) {
+                         double& farthest, std::vector<uint32_t>* pushedIndices) {
     farthest = 0.0;
+    if (pushedIndices) pushedIndices->clear();
     if (!mPick) return 0;
     // Which particles are in the steel (in parallel); the pushes in order, so that the impulse's
     // sum does not depend on the thread count.
@@ -96,6 +97,7 @@ size_t PickWall::pushOut(sph::ParticleSet& water, double mass, const Vec3& tip, 
         water.vy[i] = velocity[1];
         water.vz[i] = velocity[2];
         farthest = std::max(farthest, move);
+        if (pushedIndices) pushedIndices->push_back(uint32_t(i));
         ++pushed;
     }
     return pushed;

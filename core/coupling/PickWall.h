@@ -55,9 +55,9 @@ class PickWall {
     /// Pushes the water that the pick, placed at `tip` and moving at `velocity`, has moved onto
     /// (inside its steel) out to the steel's surface along the normal, at the pick's velocity; the
     /// pick takes the opposite of the water's momentum change. Returns the particles pushed and
-    /// sets `farthest` to the longest push, m.
+    /// sets `farthest` to the longest push, m; `pushed`, when given, gets their indices.
     size_t pushOut(sph::ParticleSet& water, double mass, const Vec3& tip, const Vec3& velocity,
-                   double& farthest);
+                   double& farthest, std::vector<uint32_t>* pushed = nullptr);
     /// Adds the force of the water (N) on the entries from `first` on, times dt (s), to the impulse.
     void accumulate(const sph::WcsphFluid& fluid, size_t first, double dt);
     /// The mean force of the water on the pick over `duration` (s) since the last call, N.
