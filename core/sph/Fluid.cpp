@@ -158,6 +158,31 @@ size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const
     return pairs;
 }
 
+/// The Shepard sums of the water around a wall particle at (x, y, z): sum_f p_f W and sum_f W,
+/// eight lanes at a time; `pressure` is padded like the gathered arrays.
+template <KernelKind K>
+void shepardSums(const Kernel& kernel, const CellList& cells, uint32_t cell, double x, double y, double z,
+                 const Neighbours& n, const double* pressure, double& sumPW, double& sumW) {
+    VecD pw{}, w{};
+    const double invH = 1.0 / kernel.h, tiny = 1e-12 * kernel.h * kernel.h;
+    for (const auto& range : cells.neighbourRanges(cell)) {
+        const size_t last = range[1];
+        for (size_t j = range[0]; j < last; j += lanes::kWidth) {
+            const VecD dx = x - lanes::load<VecD>(n.x + j), dy = y - lanes::load<VecD>(n.y + j),
+                       dz = z - lanes::load<VecD>(n.z + j);
+            const VecD r2 = dx * dx + dy * dy + dz * dz;
+            if (!lanes::anyLess(r2, kernel.support2)) continue;
+            VecD value = kernel.valueAt<K>(VecD(r2 * lanes::rsqrt(VecD(r2 + tiny)) * invH));
+            const VecD lane = {0, 1, 2, 3, 4, 5, 6, 7};
+            value = lane + double(j) < double(last) ? value : VecD{};
+            pw += lanes::load<VecD>(pressure + j) * value;
+            w += value;
+        }
+    }
+    sumPW = lanes::sum(pw);
+    sumW = lanes::sum(w);
+}
+
 } // namespace
 
 void WcsphFluid::Gathered::resize(size_t n) {
@@ -215,13 +240,14 @@ void WcsphFluid::computeRates() {
     Gathered& g = mFluidG;
     g.resize(n);
     mPressure.resize(n);
+    mPressurePadded.assign(n + size_t(lanes::kWidth), 0.0);
     double maxSound = 0;
 #pragma omp parallel for schedule(static) reduction(max : maxSound)
     for (size_t i = 0; i < n; ++i) {
         const double rho = p.rho[i], energyPerVolume = eos.rho0 * p.energy[i];
         double pressure, c;
         eos.state(rho, energyPerVolume, pressure, c);
-        mPressure[i] = pressure;
+        mPressure[i] = mPressurePadded[i] = pressure;
         g.set(i, p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], rho, mMass / rho, pressure, c);
         maxSound = std::max(maxSound, c);
     }
@@ -237,13 +263,12 @@ void WcsphFluid::computeRates() {
     for (size_t w = 0; w < nw; ++w) {
         const size_t o = mActive[mWallCells.order()[w]];
         double sumPW = 0, sumW = 0;
-        for (const auto& range : mCells.neighbourRanges(wallCell[w]))
-            for (uint32_t f = range[0]; f < range[1]; ++f) {
-                const double dx = mWall.x[o] - g.x[f], dy = mWall.y[o] - g.y[f], dz = mWall.z[o] - g.z[f];
-                const double wv = mKernel.value(dx * dx + dy * dy + dz * dz);
-                sumPW += mPressure[f] * wv;
-                sumW += wv;
-            }
+        if (wendland)
+            shepardSums<KernelKind::WendlandC2>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o], mWall.z[o],
+                                                fluidNb, mPressurePadded.data(), sumPW, sumW);
+        else
+            shepardSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o], mWall.z[o],
+                                                 fluidNb, mPressurePadded.data(), sumPW, sumW);
         wet[w] = sumW > 0.0;
         const double pw = sumW > 0.0 ? std::max(sumPW / sumW, eos.cavitation) : 0.0;
         const double rho = sumW > 0.0 ? eos.densityAt(pw) : eos.rho0;

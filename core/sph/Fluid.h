@@ -240,6 +240,7 @@ class WcsphFluid {
     CellList mWallCells;
     std::vector<double> mWallFx, mWallFy, mWallFz, mWallP;
     std::vector<double> mPressure, mAx, mAy, mAz, mDrho, mDe;
+    std::vector<double> mPressurePadded; ///< mPressure with the gathered arrays' spare lanes
     double mMaxSound = 0;
     size_t mPairs = 0;
     SolidTest mSolid;
