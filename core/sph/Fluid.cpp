@@ -264,11 +264,11 @@ void WcsphFluid::computeRates() {
         const size_t o = mActive[mWallCells.order()[w]];
         double sumPW = 0, sumW = 0;
         if (wendland)
-            shepardSums<KernelKind::WendlandC2>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o], mWall.z[o],
-                                                fluidNb, mPressurePadded.data(), sumPW, sumW);
+            shepardSums<KernelKind::WendlandC2>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o],
+                                                mWall.z[o], fluidNb, mPressurePadded.data(), sumPW, sumW);
         else
-            shepardSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o], mWall.z[o],
-                                                 fluidNb, mPressurePadded.data(), sumPW, sumW);
+            shepardSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o],
+                                                 mWall.z[o], fluidNb, mPressurePadded.data(), sumPW, sumW);
         wet[w] = sumW > 0.0;
         const double pw = sumW > 0.0 ? std::max(sumPW / sumW, eos.cavitation) : 0.0;
         const double rho = sumW > 0.0 ? eos.densityAt(pw) : eos.rho0;
