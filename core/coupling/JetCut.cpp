@@ -89,13 +89,15 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         auto& p = mFluid->particles();
         mPushedByPick += mPickWall.pushOut(p, mFluid->mass(), tip, pickVelocity, farthest, &mPushed);
         mFluid->moved(farthest, 0.0);
-        std::vector<uint8_t> caught(p.size(), 0);
-        size_t any = 0;
-        for (const uint32_t i : mPushed) {
-            caught[i] = inIntactRock(rock, p.x[i], p.y[i], p.z[i]);
-            any += caught[i];
+        if (!mPushed.empty()) {
+            std::vector<uint8_t> caught(p.size(), 0);
+            size_t any = 0;
+            for (const uint32_t i : mPushed) {
+                caught[i] = inIntactRock(rock, p.x[i], p.y[i], p.z[i]);
+                any += caught[i];
+            }
+            if (any) mRemovedSqueezed += p.eraseFlagged(caught);
         }
-        if (any) mRemovedSqueezed += p.eraseFlagged(caught);
     }
 
     // Water substeps over f of the rock step; the nozzle moves with the pick meanwhile.
@@ -178,10 +180,6 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         mInPickMax = std::max(mInPickMax, inSteel);
         // Water inside intact rock: in a live cell whose 26 neighbours are all live too, outside
         // the pick's outline.
-        const auto live = [&](const Ijk& c) {
-            const uint32_t idx = rock.index->cellIndex(c);
-            return idx != kNoIndex && rock.status[idx] == uint8_t(CellStatus::Active);
-        };
         size_t inRock = 0;
         for (size_t i = 0; i < p.size(); ++i) {
             if (mPickWall.inOutline({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]})) continue;
@@ -190,7 +188,8 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
             bool intact = true;
             for (int a = -1; a <= 1 && intact; ++a)
                 for (int b = -1; b <= 1 && intact; ++b)
-                    for (int q = -1; q <= 1 && intact; ++q) intact = live({c.i + a, c.j + b, c.k + q});
+                    for (int q = -1; q <= 1 && intact; ++q)
+                        intact = liveCell(rock, {c.i + a, c.j + b, c.k + q});
             inRock += intact;
         }
         mInRockMax = std::max(mInRockMax, inRock);

@@ -111,11 +111,14 @@ void RockWall::follow(const RockModel& rock, sph::WallParticles& wall) const {
     }
 }
 
+bool liveCell(const RockModel& rock, const Ijk& c) {
+    const uint32_t idx = rock.index->cellIndex(c);
+    return idx != kNoIndex && rock.status[idx] == uint8_t(CellStatus::Active);
+}
+
 bool inIntactRock(const RockModel& rock, double x, double y, double z) {
     const double inv = 1.0 / rock.dynamics.voxel;
-    const uint32_t c =
-        rock.index->cellIndex({int(std::floor(x * inv)), int(std::floor(y * inv)), int(std::floor(z * inv))});
-    return c != kNoIndex && rock.status[c] == uint8_t(CellStatus::Active);
+    return liveCell(rock, {int(std::floor(x * inv)), int(std::floor(y * inv)), int(std::floor(z * inv))});
 }
 
 void RockWall::accumulate(const sph::WcsphFluid& fluid, double dt) {

@@ -34,6 +34,8 @@ struct Box {
 /// Whether the point (x, y, z) (m) is in a live cell of the rock: the solid behind the rock's wall
 /// (sph::WcsphFluid::setSolid). Safe to call from several threads.
 bool inIntactRock(const RockModel& rock, double x, double y, double z);
+/// Whether the cell at `c` exists and is live.
+bool liveCell(const RockModel& rock, const Ijk& c);
 
 class RockWall {
   public:
