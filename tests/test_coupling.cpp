@@ -2,6 +2,7 @@
 #include "coupling/PickWall.h"
 #include "coupling/RockWall.h"
 #include "sim/Cut.h"
+#include "sim/Fidelity.h"
 #include "sim/JetPlate.h"
 #include "sim/Specimen.h"
 
@@ -64,6 +65,17 @@ TEST_CASE("the wall is the sub-lattice within one support of the block's surface
     size_t belowCount = 0;
     for (size_t p = 0; p < wall.size(); ++p) belowCount += wall.owner[p] == below;
     CHECK(belowCount == 5 * 5 * 2); // now on the surface: the two sub-layers within reach of its top
+    // The points a cell keeps are remembered per pattern of absent neighbours from one rebuild to
+    // the next: a fresh wall, which works each pattern out anew, is the same.
+    RockWall fresh(dx, reach);
+    sph::WallParticles again;
+    fresh.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, again);
+    REQUIRE(again.size() == wall.size());
+    for (size_t p = 0; p < wall.size(); ++p) {
+        REQUIRE(again.owner[p] == wall.owner[p]);
+        REQUIRE(again.x[p] == wall.x[p]);
+        REQUIRE(again.z[p] == wall.z[p]);
+    }
 }
 
 TEST_CASE("a support longer than a cell: the wall reaches into the cells below the surface", "[coupling]") {
@@ -314,11 +326,12 @@ TEST_CASE("the pick pushes the water at its face out ahead of it, equal and oppo
 
 TEST_CASE("no water passes through intact rock at the presets' particle-to-cell ratios", "[coupling][leak]") {
     // A water slab at the 60 MPa jet speed, straight down and at 45 degrees, onto a block; for the
-    // ratios of the fidelity presets (cell over spacing 5, 5, 4); and spray (density at its floor,
+    // ratios of the fidelity presets (cell over spacing: standard 5; fine 5 at d = 10 mm, 4 at 5 mm;
+    // fast 3.75 at 10 mm, 3 at 5 mm); and spray (density at its floor,
     // pressure at the cavitation floor), which no pressure pushes back. The rock's live cells are
     // the solid behind the wall: no particle is ever inside one, and what the water loses the
     // wall takes.
-    for (const double ratio : {5.0, 4.0})
+    for (const double ratio : {5.0, 4.0, 3.75, 3.0})
         for (const double tilt : {0.0, 45.0})
             for (const double density : {1000.0, 900.0}) {
                 const double dx = 0.25e-3, h = ratio * dx;
@@ -364,4 +377,21 @@ TEST_CASE("no water passes through intact rock at the presets' particle-to-cell 
                 for (size_t a = 0; a < 3; ++a)
                     CHECK(std::abs(after.momentum[a] - before.momentum[a] + impulse[a]) < 1e-12 * scale);
             }
+}
+
+TEST_CASE("the fast preset's coarse water still carries the jet's momentum onto a plate", "[coupling][sph]") {
+    // The default scene at `fast` runs the water at a third of the jet's radius; the jet-plate
+    // check of `verify` runs at a tenth. At the coarse spacing the force on the plate is still
+    // rho0 A v^2 within 5 % (the emitted momentum flux); the axis pressure is reported, not
+    // checked (it needs the finer spacing).
+    SceneDesc scene;
+    applyFidelity(scene, "fast");
+    REQUIRE(scene.water.particleSpacing >= scene.jet.radius / 3.0 - 1e-12);
+    const JetPlateResult r = runJetPlate(scene, 40e6, 5.0 * scene.jet.radius);
+    const double area = M_PI * scene.jet.radius * scene.jet.radius;
+    const double force = scene.water.density * area * r.speed * r.speed;
+    INFO("dx " << scene.water.particleSpacing * 1e3 << " mm: force " << r.force << " N against " << force
+               << " N; axis pressure " << r.stagnationPressure * 1e-6 << " MPa against "
+               << 0.5e-6 * scene.water.density * r.speed * r.speed << " MPa");
+    CHECK(r.force == Approx(force).epsilon(0.05));
 }

@@ -220,7 +220,11 @@ TEST_CASE("fidelity presets set the resolution from the depth and the jet radius
     s.pick.depth = 10e-3;
     applyFidelity(s, "fast");
     CHECK(s.rock.voxelSize == Approx(1.25e-3));
-    CHECK(s.water.particleSpacing == Approx(0.25e-3)); // R / 4 is below voxel / 5
+    CHECK(s.water.particleSpacing == Approx(1e-3 / 3)); // R / 3 is below voxel / 3
+    s.pick.depth = 5e-3;
+    applyFidelity(s, "fast");
+    CHECK(s.water.particleSpacing == Approx(0.625e-3 / 3)); // voxel / 3 is below R / 3
+    s.pick.depth = 10e-3;
     CHECK(s.pick.speedUp == 300.0);
     applyFidelity(s, "standard"); // the built-in default scene
     const SceneDesc defaults;

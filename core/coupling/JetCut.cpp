@@ -73,12 +73,19 @@ void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {
 
 JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVelocity, bool rockChanged) {
     const double h = rock.dynamics.voxel;
-    if (rockChanged || rock.erodedCells != mEroded || std::abs(tip[0] - mWallTipX) > 0.5 * h)
-        rebuildWall(rock, tip);
-    else
-        mWall.follow(rock, mFluid->wall());
-    const size_t pickFirst = mWall.size();
-    mPickWall.place(mFluid->wall(), pickFirst, tip, pickVelocity);
+    // The water's clock: it owes f dt of its time per rock step and steps at its own stable step,
+    // so it runs ahead of f times the rock's time by less than one of its steps. A rock step in
+    // which it owes nothing takes no water step and carries the last mean load (the node numbers
+    // of a load are only valid until the rock is renumbered, so a renumbering takes a step).
+    mOwed += mRate * rock.dt;
+    const bool water = mOwed > 0.0 || rockChanged || !mHaveLoad;
+    if (water) {
+        if (rockChanged || rock.erodedCells != mEroded || std::abs(tip[0] - mWallTipX) > 0.5 * h)
+            rebuildWall(rock, tip);
+        else
+            mWall.follow(rock, mFluid->wall());
+        mPickWall.place(mFluid->wall(), mWall.size(), tip, pickVelocity);
+    }
     mRock = &rock;
     mTip = tip;
     // The pick has moved by one step onto the water at its face: that water goes ahead of it.
@@ -100,57 +107,61 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         }
     }
 
-    // Water substeps over f of the rock step; the nozzle moves with the pick meanwhile.
     JetStepReport report;
-    const double budget = mRate * rock.dt;
-    double remaining = budget, duration = 0;
-    std::array<double, 3> nozzleImpulse{0.0, 0.0, 0.0};
-    while (remaining > 0.0) {
-        try {
-            mFluid->computeRates();
-        } catch (const std::runtime_error& e) {
-            throw NumericalError(std::string("water, ") + std::to_string(mFluid->particles().size()) +
-                                     " particles: " + e.what(),
-                                 rock.step, rock.time);
-        }
-        const std::array<double, 3> held = mNozzle->constrain(*mFluid);
-        const double dt = std::min(mFluid->stableTimeStep(), remaining);
-        for (size_t a = 0; a < 3; ++a) nozzleImpulse[a] += held[a] * dt;
-        // The pump cannot push against more than its pressure: the exit speed follows the back
-        // pressure, relaxed over the time sound takes to cross the jet twice.
-        mBackPressure +=
-            (mNozzle->backPressure(held) - mBackPressure) * std::min(1.0, dt / mBackPressureTime);
-        mNozzle->throttle(mBackPressure);
-        mSpeedTime += mNozzle->speed() * dt;
-        mFluid->advance(dt);
-        mWall.accumulate(*mFluid, dt);
-        mPickWall.accumulate(*mFluid, pickFirst, dt);
-        mEmitted += mNozzle->emit(*mFluid, dt, pickVelocity);
-        remaining -= dt;
-        duration += dt;
-        ++report.waterSteps;
+    if (water) {
+        // Water steps until the clock is paid; the nozzle moves with the pick meanwhile.
+        const size_t pickFirst = mWall.size();
+        double duration = 0;
+        std::array<double, 3> nozzleImpulse{0.0, 0.0, 0.0};
+        do {
+            try {
+                mFluid->computeRates();
+            } catch (const std::runtime_error& e) {
+                throw NumericalError(std::string("water, ") + std::to_string(mFluid->particles().size()) +
+                                         " particles: " + e.what(),
+                                     rock.step, rock.time);
+            }
+            const std::array<double, 3> held = mNozzle->constrain(*mFluid);
+            const double dt = mFluid->stableTimeStep();
+            for (size_t a = 0; a < 3; ++a) nozzleImpulse[a] += held[a] * dt;
+            // The pump cannot push against more than its pressure: the exit speed follows the
+            // back pressure, relaxed over the time sound takes to cross the jet twice.
+            mBackPressure +=
+                (mNozzle->backPressure(held) - mBackPressure) * std::min(1.0, dt / mBackPressureTime);
+            mNozzle->throttle(mBackPressure);
+            mSpeedTime += mNozzle->speed() * dt;
+            mFluid->advance(dt);
+            mWall.accumulate(*mFluid, dt);
+            mPickWall.accumulate(*mFluid, pickFirst, dt);
+            mEmitted += mNozzle->emit(*mFluid, dt, pickVelocity);
+            mOwed -= dt;
+            duration += dt;
+            ++report.waterSteps;
+        } while (mOwed > 0.0);
+        mWaterSteps += report.waterSteps;
+        mWaterTime += duration;
+        // The mean load of these steps, held until the next water step.
+        mLoad.forceOnRock = mWall.loads(rock, duration, mLoads);
+        mLoad.forceOnPick = mPickWall.meanForce(duration);
+        for (size_t a = 0; a < 3; ++a) mLoad.forceOnNozzle[a] = nozzleImpulse[a] / duration;
+        mHaveLoad = true;
     }
-    mWaterSteps += report.waterSteps;
-    mWaterTime += duration;
+    report.forceOnRock = mLoad.forceOnRock;
+    report.forceOnPick = mLoad.forceOnPick;
+    report.forceOnNozzle = mLoad.forceOnNozzle;
+    addNodeLoads(rock, mLoads); // merged with the pick's: one load per node
 
     // The rest of the pick's travel in this step carries the water field along with it.
     const double carry = (1.0 - mRate) * rock.dt;
     if (carry > 0.0) {
         // The carry, and the rock's and the pick's walls over the whole step (the pick's wall is
-        // placed once per rock step: it moves f dt |v|, a micrometre, during the substeps). Water
+        // placed once per water batch: it moves f dt |v|, a micrometre, during a step). Water
         // the carry would push into the rock stays at the rock.
         const std::array<double, 3> d{pickVelocity[0] * carry, pickVelocity[1] * carry,
                                       pickVelocity[2] * carry};
         mFluid->carry(d, rock.dt);
         mNozzle->shift(d);
     }
-
-    // The load, appended to the pick's.
-    std::vector<NodeLoad> loads;
-    report.forceOnRock = mWall.loads(rock, duration, loads);
-    report.forceOnPick = mPickWall.meanForce(duration);
-    for (size_t a = 0; a < 3; ++a) report.forceOnNozzle[a] = nozzleImpulse[a] / duration;
-    addNodeLoads(rock, loads); // merged with the pick's: one load per node
 
     // The region of interest moves with the pick; water that leaves it is gone.
     const Box region = waterRegion();

@@ -1,6 +1,7 @@
 #include "coupling/RockWall.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <unordered_map>
 
@@ -25,6 +26,30 @@ void cellMotion(const RockModel& rock, uint32_t cell, double u[3], double v[3]) 
     }
 }
 
+/// The codes (a n + b) n + q of the points ((a, b, q) + 1/2) h / n of a cell (offsets from its
+/// origin) within `reach` of one of the `dead` cells (offsets in cells).
+void pointsNearDead(const std::vector<std::array<int, 3>>& dead, int n, double h, double reach,
+                    std::vector<uint32_t>& out) {
+    const double s = h / n;
+    for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b)
+            for (int q = 0; q < n; ++q) {
+                const double off[3] = {(a + 0.5) * s, (b + 0.5) * s, (q + 0.5) * s};
+                // Distance to the nearest dead cell (the box [o h, (o + 1) h] per axis).
+                double nearest2 = 1e300;
+                for (const auto& o : dead) {
+                    double d2 = 0;
+                    for (int ax = 0; ax < 3; ++ax) {
+                        const double lo = o[size_t(ax)] * h, hi = lo + h;
+                        const double g = off[ax] < lo ? lo - off[ax] : (off[ax] > hi ? off[ax] - hi : 0.0);
+                        d2 += g * g;
+                    }
+                    nearest2 = std::min(nearest2, d2);
+                }
+                if (nearest2 <= reach * reach) out.push_back(uint32_t((a * n + b) * n + q));
+            }
+}
+
 } // namespace
 
 void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallParticles& wall) {
@@ -37,56 +62,121 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
     const double s = h / n;
     // Cells within `reach` of a point of a cell lie within `layers` cells of it.
     const int layers = std::max(1, int(std::ceil(mReach / h - 1e-9)));
-    const auto live = [&](const Ijk& c) {
-        const uint32_t idx = rock.index->cellIndex(c);
-        return idx != kNoIndex && rock.status[idx] == uint8_t(CellStatus::Active);
-    };
     // Grow the region by a cell so that cells straddling its edge take part.
     Box grown = region;
     for (size_t a = 0; a < 3; ++a) {
         grown.lo[a] -= h;
         grown.hi[a] += h;
     }
-    std::vector<std::array<int, 3>> dead; // offsets of the absent or eroded cells around a cell
+    // The live cells that can carry wall particles: inside the grown region.
+    std::vector<uint32_t> candidates;
+    std::array<int, 3> boxLo{INT32_MAX, INT32_MAX, INT32_MAX}, boxHi{INT32_MIN, INT32_MIN, INT32_MIN};
     for (size_t e = 0; e < rock.numCells; ++e) {
         if (rock.status[e] != uint8_t(CellStatus::Active)) continue;
         const Ijk& c = rock.topology.cellIjk[e];
-        const std::array<double, 3> centre{(c.i + 0.5) * h, (c.j + 0.5) * h, (c.k + 0.5) * h};
-        if (!grown.contains(centre)) continue;
-        dead.clear();
-        for (int a = -layers; a <= layers; ++a)
-            for (int b = -layers; b <= layers; ++b)
-                for (int q = -layers; q <= layers; ++q)
-                    if ((a || b || q) && !live({c.i + a, c.j + b, c.k + q})) dead.push_back({a, b, q});
-        if (dead.empty()) continue;
-        const uint32_t slot = uint32_t(mCells.size());
-        bool any = false;
-        double u[3], v[3];
-        cellMotion(rock, uint32_t(e), u, v);
-        for (int a = 0; a < n; ++a)
-            for (int b = 0; b < n; ++b)
-                for (int q = 0; q < n; ++q) {
-                    const double off[3] = {(a + 0.5) * s, (b + 0.5) * s, (q + 0.5) * s};
-                    // Distance to the nearest dead cell (the box [o h, (o + 1) h] per axis).
-                    double nearest2 = 1e300;
-                    for (const auto& o : dead) {
-                        double d2 = 0;
-                        for (int ax = 0; ax < 3; ++ax) {
-                            const double lo = o[size_t(ax)] * h, hi = lo + h;
-                            const double g =
-                                off[ax] < lo ? lo - off[ax] : (off[ax] > hi ? off[ax] - hi : 0.0);
-                            d2 += g * g;
+        if (!grown.contains({(c.i + 0.5) * h, (c.j + 0.5) * h, (c.k + 0.5) * h})) continue;
+        candidates.push_back(uint32_t(e));
+        const int ijk[3] = {c.i, c.j, c.k};
+        for (size_t a = 0; a < 3; ++a) {
+            boxLo[a] = std::min(boxLo[a], ijk[a] - layers);
+            boxHi[a] = std::max(boxHi[a], ijk[a] + layers);
+        }
+    }
+    // The live cells around them (`layers` deep) as a dense box: the neighbour tests below are
+    // then array reads, not tree lookups.
+    std::array<int, 3> dims{0, 0, 0};
+    if (!candidates.empty())
+        for (size_t a = 0; a < 3; ++a) dims[a] = boxHi[a] - boxLo[a] + 1;
+    const size_t boxCells =
+        static_cast<size_t>(dims[0]) * static_cast<size_t>(dims[1]) * static_cast<size_t>(dims[2]);
+    std::vector<uint8_t> liveBox(boxCells, 0);
+    const auto boxIndex = [&](const Ijk& c, size_t& at) {
+        const int i = c.i - boxLo[0], j = c.j - boxLo[1], k = c.k - boxLo[2];
+        if (i < 0 || j < 0 || k < 0 || i >= dims[0] || j >= dims[1] || k >= dims[2]) return false;
+        at = (size_t(i) * size_t(dims[1]) + size_t(j)) * size_t(dims[2]) + size_t(k);
+        return true;
+    };
+    for (size_t e = 0; e < rock.numCells; ++e) {
+        size_t at = 0;
+        if (rock.status[e] == uint8_t(CellStatus::Active) && boxIndex(rock.topology.cellIjk[e], at))
+            liveBox[at] = 1;
+    }
+    const auto live = [&](const Ijk& c) {
+        size_t at = 0;
+        return boxIndex(c, at) ? liveBox[at] != 0 : liveCell(rock, c);
+    };
+    // Each candidate's absent or eroded neighbours, in parallel. With one layer they are a 26-bit
+    // mask, and the points that a mask leaves in reach are worked out once per mask for the run
+    // (a surface has few kinds of cells: faces, edges, corners); with more layers, per cell.
+    // Then the points are appended in cell order, so the wall is the same on any thread count.
+    const bool masked = layers == 1;
+    if (mMaskVoxel != h) {
+        mPointsOfMask.clear();
+        mMaskVoxel = h;
+    }
+    std::vector<uint32_t> mask(candidates.size(), 0);
+    std::vector<std::vector<uint32_t>> points(masked ? 0 : candidates.size());
+#pragma omp parallel
+    {
+        std::vector<std::array<int, 3>> dead;
+#pragma omp for schedule(dynamic, 64)
+        for (size_t k = 0; k < candidates.size(); ++k) {
+            const Ijk& c = rock.topology.cellIjk[candidates[k]];
+            dead.clear();
+            uint32_t bits = 0, bit = 1;
+            for (int a = -layers; a <= layers; ++a)
+                for (int b = -layers; b <= layers; ++b)
+                    for (int q = -layers; q <= layers; ++q) {
+                        if (!(a || b || q)) continue;
+                        if (!live({c.i + a, c.j + b, c.k + q})) {
+                            if (masked)
+                                bits |= bit;
+                            else
+                                dead.push_back({a, b, q});
                         }
-                        nearest2 = std::min(nearest2, d2);
+                        bit = masked ? bit << 1 : bit;
                     }
-                    if (nearest2 > mReach * mReach) continue;
-                    mOffset.push_back({off[0], off[1], off[2]});
-                    mSlot.push_back(slot);
-                    wall.append(c.i * h + off[0] + u[0], c.j * h + off[1] + u[1], c.k * h + off[2] + u[2],
-                                uint32_t(e), v[0], v[1], v[2]);
-                    any = true;
-                }
-        if (any) mCells.push_back(uint32_t(e));
+            // Without a mask, any nonzero value says that the cell has a dead neighbour.
+            mask[k] = masked ? bits : uint32_t(!dead.empty());
+            if (!masked && !dead.empty()) pointsNearDead(dead, n, h, mReach, points[k]);
+        }
+    }
+    const auto pointsOf = [&](size_t k) -> const std::vector<uint32_t>& {
+        if (!masked) return points[k];
+        auto it = mPointsOfMask.find(mask[k]);
+        if (it == mPointsOfMask.end()) {
+            std::vector<std::array<int, 3>> dead;
+            uint32_t bit = 1;
+            for (int a = -1; a <= 1; ++a)
+                for (int b = -1; b <= 1; ++b)
+                    for (int q = -1; q <= 1; ++q) {
+                        if (!(a || b || q)) continue;
+                        if (mask[k] & bit) dead.push_back({a, b, q});
+                        bit <<= 1;
+                    }
+            std::vector<uint32_t> found;
+            pointsNearDead(dead, n, h, mReach, found);
+            it = mPointsOfMask.emplace(mask[k], std::move(found)).first;
+        }
+        return it->second;
+    };
+    for (size_t k = 0; k < candidates.size(); ++k) {
+        if (mask[k] == 0) continue;
+        const std::vector<uint32_t>& found = pointsOf(k);
+        if (found.empty()) continue;
+        const uint32_t e = candidates[k], slot = uint32_t(mCells.size());
+        const Ijk& c = rock.topology.cellIjk[e];
+        double u[3], v[3];
+        cellMotion(rock, e, u, v);
+        for (const uint32_t code : found) {
+            const int a = int(code) / (n * n), b = (int(code) / n) % n, q = int(code) % n;
+            const double off[3] = {(a + 0.5) * s, (b + 0.5) * s, (q + 0.5) * s};
+            mOffset.push_back({off[0], off[1], off[2]});
+            mSlot.push_back(slot);
+            wall.append(c.i * h + off[0] + u[0], c.j * h + off[1] + u[1], c.k * h + off[2] + u[2], e, v[0],
+                        v[1], v[2]);
+        }
+        mCells.push_back(e);
     }
     mImpulse.assign(mCells.size(), {0.0, 0.0, 0.0});
 }
@@ -94,20 +184,25 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
 void RockWall::follow(const RockModel& rock, sph::WallParticles& wall) const {
     const double h = rock.dynamics.voxel;
     std::vector<std::array<double, 6>> motion(mCells.size());
-    for (size_t k = 0; k < mCells.size(); ++k) {
-        double u[3], v[3];
-        cellMotion(rock, mCells[k], u, v);
-        motion[k] = {u[0], u[1], u[2], v[0], v[1], v[2]};
-    }
-    for (size_t p = 0; p < mSlot.size(); ++p) {
-        const Ijk& c = rock.topology.cellIjk[wall.owner[p]];
-        const auto& m = motion[mSlot[p]];
-        wall.x[p] = c.i * h + mOffset[p][0] + m[0];
-        wall.y[p] = c.j * h + mOffset[p][1] + m[1];
-        wall.z[p] = c.k * h + mOffset[p][2] + m[2];
-        wall.vx[p] = m[3];
-        wall.vy[p] = m[4];
-        wall.vz[p] = m[5];
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+        for (size_t k = 0; k < mCells.size(); ++k) {
+            double u[3], v[3];
+            cellMotion(rock, mCells[k], u, v);
+            motion[k] = {u[0], u[1], u[2], v[0], v[1], v[2]};
+        }
+#pragma omp for schedule(static)
+        for (size_t p = 0; p < mSlot.size(); ++p) {
+            const Ijk& c = rock.topology.cellIjk[wall.owner[p]];
+            const auto& m = motion[mSlot[p]];
+            wall.x[p] = c.i * h + mOffset[p][0] + m[0];
+            wall.y[p] = c.j * h + mOffset[p][1] + m[1];
+            wall.z[p] = c.k * h + mOffset[p][2] + m[2];
+            wall.vx[p] = m[3];
+            wall.vy[p] = m[4];
+            wall.vz[p] = m[5];
+        }
     }
 }
 

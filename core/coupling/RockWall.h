@@ -19,6 +19,7 @@
 #include "sph/Fluid.h"
 
 #include <array>
+#include <unordered_map>
 #include <vector>
 
 namespace jetpick {
@@ -63,6 +64,9 @@ class RockWall {
     std::vector<std::array<double, 3>> mOffset;  ///< of each wall particle from its cell's origin, m
     std::vector<uint32_t> mSlot;                 ///< of each wall particle: its cell in mCells
     std::vector<std::array<double, 3>> mImpulse; ///< per entry of mCells, N s
+    /// The points of a cell kept for each mask of absent neighbours (one layer), for voxel mMaskVoxel.
+    std::unordered_map<uint32_t, std::vector<uint32_t>> mPointsOfMask;
+    double mMaskVoxel = 0;
 };
 
 } // namespace jetpick

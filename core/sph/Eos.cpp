@@ -96,8 +96,9 @@ double WaterEos::densityAt(double p) const {
     p = std::max(p, cavitation);
     double rho = rho0 * (1.0 + p / (rho0 * c * c));
     for (int it = 0; it < 30; ++it) {
-        const double slope = std::max(soundSpeed(rho, 0.0), 0.1 * c);
-        const double step = (pressureUnclamped(rho, 0.0) - p) / (slope * slope);
+        double c2;
+        const double pressure = unclamped(rho, 0.0, c2);
+        const double step = (pressure - p) / std::max(c2, 0.01 * c * c);
         rho -= step;
         if (std::abs(step) < 1e-14 * rho) break;
     }

@@ -274,8 +274,10 @@ void WcsphFluid::computeRates() {
         const double rho = sumW > 0.0 ? eos.densityAt(pw) : eos.rho0;
         wallP[w] = pw;
         // Volume 0: no density diffusion across a wall.
+        // The sound speed of a wall particle enters only the artificial viscosity, which is off
+        // on water-wall pairs: the reference one does.
         wg.set(w, mWall.x[o], mWall.y[o], mWall.z[o], mWall.vx[o], mWall.vy[o], mWall.vz[o], rho, 0.0, pw,
-               sumW > 0.0 ? eos.soundSpeed(rho, 0.0) : eos.c);
+               eos.c);
     }
     const Neighbours wallNb =
         view(wg.x, wg.y, wg.z, wg.vx, wg.vy, wg.vz, wg.rho, wg.vol, wg.pr, wg.c, wg.invRho);
@@ -376,13 +378,23 @@ void WcsphFluid::advance(double dt) {
         p.rho[i] = std::max(p.rho[i] + mDrho[i] * dt, mMinDensity);
         p.energy[i] += mDe[i] * dt;
     }
-    // The stops, in particle order (the same on any thread count): each takes (some of) the velocity
-    // of its nearest wall particle, which takes the opposite impulse.
+    // The stops: each particle takes (some of) the velocity of its nearest wall particle, in
+    // parallel; that wall particle takes the opposite impulse, summed in particle order so that
+    // the forces are the same on any thread count.
     if (solid) {
+        std::vector<uint32_t>& list = mStopList;
+        list.clear();
+        for (size_t i = 0; i < n; ++i)
+            if (mEntered[i]) list.push_back(uint32_t(i));
+        const size_t ns = list.size();
+        constexpr uint32_t kNone = ~uint32_t(0);
+        mStopWall.assign(ns, kNone);
+        mStopDv.assign(3 * ns, 0.0);
         const std::vector<uint32_t>& cell = mCells.sortedCell();
         const bool energy = mParams.eos.needsEnergy();
-        for (size_t i = 0; i < n; ++i) {
-            if (!mEntered[i]) continue;
+#pragma omp parallel for schedule(dynamic, 16)
+        for (size_t k = 0; k < ns; ++k) {
+            const size_t i = list[k];
             double best = std::numeric_limits<double>::infinity();
             size_t nearest = 0;
             for (const auto& range : mWallCells.neighbourRanges(cell[i]))
@@ -395,11 +407,8 @@ void WcsphFluid::advance(double dt) {
                         nearest = mActive[mWallCells.order()[f]];
                     }
                 }
-            if (best == std::numeric_limits<double>::infinity()) {
-                // No wall within reach to take an impulse: the particle keeps its velocity.
-                ++mStopped;
-                continue;
-            }
+            // No wall within reach to take an impulse: the particle keeps its velocity.
+            if (best == std::numeric_limits<double>::infinity()) continue;
             const size_t w = nearest;
             const std::array<double, 3> wall{mWall.vx[w], mWall.vy[w], mWall.vz[w]};
             const std::array<double, 3> from{p.x[i], p.y[i], p.z[i]}, before{p.vx[i], p.vy[i], p.vz[i]};
@@ -417,10 +426,6 @@ void WcsphFluid::advance(double dt) {
                 v = wall;
                 to = from;
             }
-            // The water's force on the wall over the step: minus its own momentum change.
-            mWallFx[w] -= mMass * (v[0] - before[0]) / dt;
-            mWallFy[w] -= mMass * (v[1] - before[1]) / dt;
-            mWallFz[w] -= mMass * (v[2] - before[2]) / dt;
             if (energy) {
                 double lost = 0;
                 for (size_t a = 0; a < 3; ++a)
@@ -434,7 +439,17 @@ void WcsphFluid::advance(double dt) {
             p.vx[i] = v[0];
             p.vy[i] = v[1];
             p.vz[i] = v[2];
+            mStopWall[k] = uint32_t(w);
+            for (size_t a = 0; a < 3; ++a) mStopDv[3 * k + a] = v[a] - before[a];
+        }
+        // The water's force on the wall over the step: minus its own momentum change.
+        for (size_t k = 0; k < ns; ++k) {
             ++mStopped;
+            const uint32_t w = mStopWall[k];
+            if (w == kNone) continue;
+            mWallFx[w] -= mMass * mStopDv[3 * k] / dt;
+            mWallFy[w] -= mMass * mStopDv[3 * k + 1] / dt;
+            mWallFz[w] -= mMass * mStopDv[3 * k + 2] / dt;
         }
     }
     mDrift += (std::sqrt(v2) + mWallSpeed) * dt;

@@ -245,6 +245,9 @@ class WcsphFluid {
     size_t mPairs = 0;
     SolidTest mSolid;
     std::vector<uint8_t> mEntered; ///< of the last advance(): particles that would have entered a solid
+    // Scratch of the stops in advance(): the particles, their wall particles, their velocity changes.
+    std::vector<uint32_t> mStopList, mStopWall;
+    std::vector<double> mStopDv;
     size_t mStopped = 0;
 };
 
