@@ -211,24 +211,26 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
                      jy = meanOver(history, &ForceSample::jetFy, fs.steadyFrom, fs.steadyTo),
                      jz = meanOver(history, &ForceSample::jetFz, fs.steadyFrom, fs.steadyTo);
         const Vec3& e = L.direction;
+        // The mean of a vector of the samples over the steady part.
+        const auto steadyMean = [&](std::array<double, 3> ForceSample::*field) {
+            std::array<double, 3> m{0, 0, 0};
+            size_t k = 0;
+            for (const ForceSample& f : history)
+                if (f.travel >= fs.steadyFrom && f.travel <= fs.steadyTo) {
+                    for (size_t a = 0; a < 3; ++a) m[a] += (f.*field)[a];
+                    ++k;
+                }
+            for (auto& x : m) x /= double(std::max<size_t>(k, 1));
+            return std::vector<double>{m[0], m[1], m[2]};
+        };
         summary["jet"] = {
             // The push along the jet's axis, and the mean force's components.
             {"force_on_rock_mean_N", jx * e[0] + jy * e[1] + jz * e[2]},
             {"force_on_rock_x_mean_N", jx},
             {"force_on_rock_z_mean_N", jz},
             {"water_on_pick_Fc_mean_N", meanOver(history, &ForceSample::fcWater, fs.steadyFrom, fs.steadyTo)},
-            {"water_on_nozzle_mean_N",
-             [&] {
-                 std::array<double, 3> m{0, 0, 0};
-                 size_t k = 0;
-                 for (const ForceSample& f : history)
-                     if (f.travel >= fs.steadyFrom && f.travel <= fs.steadyTo) {
-                         for (size_t a = 0; a < 3; ++a) m[a] += f.nozzle[a];
-                         ++k;
-                     }
-                 for (auto& x : m) x /= double(std::max<size_t>(k, 1));
-                 return std::vector<double>{m[0], m[1], m[2]};
-             }()},
+            {"water_on_pick_mean_N", steadyMean(&ForceSample::waterOnPick)},
+            {"water_on_nozzle_mean_N", steadyMean(&ForceSample::nozzle)},
             {"pick_wall_particles", jet->pickWallParticles()},
             {"particles_in_pick_max", jet->particlesInPickMax()},
             {"particles_in_rock_max", jet->particlesInRockMax()},

@@ -229,6 +229,11 @@ TEST_CASE("a jet cut's run folder: the jet's columns and block, particles in the
     for (const char* k : {"force_on_rock_mean_N", "force_on_rock_x_mean_N", "force_on_rock_z_mean_N",
                           "water_on_pick_Fc_mean_N"})
         CHECK(std::isfinite(s["jet"][k].get<double>()));
+    // The water's force on the pick: its x component is minus the water's part of Fc (Fc resists
+    // the motion along +x).
+    REQUIRE(s["jet"]["water_on_pick_mean_N"].size() == 3);
+    CHECK(s["jet"]["water_on_pick_mean_N"][0].get<double>() ==
+          Approx(-s["jet"]["water_on_pick_Fc_mean_N"].get<double>()).margin(1e-12));
     // The jet is on from the start: its load shows in the history before the pick meets the rock.
     double pushX = 0;
     for (std::string line; std::getline(force, line);)

@@ -211,6 +211,7 @@ void CutSimulation::step() {
     sample.jetFz = jet.forceOnRock[2];
     sample.fcWater = -jet.forceOnPick[0];
     sample.nozzle = jet.forceOnNozzle;
+    sample.waterOnPick = jet.forceOnPick;
     mHistory.push_back(sample);
 
     // Stresses and the kinetic share, sampled about a hundred times over the cut.
