@@ -135,6 +135,12 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     CHECK(j.particlesInPickMax() == 0);
     CHECK(j.particlesInRockMax() == 0);
     CHECK(cut.jet()->wallParticles() > 0);
+    // The water's clock: f = 0.1 of the rock's time, ahead of it by less than one water step
+    // (the steps here are a few times 1e-8 s; f dt of a rock step is about one of them).
+    const double rockTime = cut.rock().time, rate = wet.jet.couplingRate;
+    REQUIRE(rate == 0.1);
+    CHECK(j.waterTime() >= rate * rockTime * (1.0 - 1e-12));
+    CHECK(j.waterTime() - rate * rockTime < 3.0 * j.waterTime() / double(j.waterSteps()));
     double pushed = 0;
     for (const ForceSample& f : cut.history()) pushed = std::min(pushed, f.jetFz);
     CHECK(pushed < -10.0); // the jet's push is of the order of rho A v^2 = 251 N
@@ -153,4 +159,15 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     updateEnergy(jcp.rock());
     CHECK(jcp.rock().energy.externalWork > 0.0);
     CHECK(jcp.rock().energy.balanceErrorRel() < 0.05);
+
+    // At f = 1 the water's steps land on every rock step: one clock, to round-off.
+    SceneDesc one = centre;
+    one.jet.couplingRate = 1.0;
+    one.pick.travel = 0.1e-3;
+    CutSimulation same(one);
+    while (!same.done()) {
+        same.step();
+        REQUIRE(same.jet()->waterTime() == Approx(same.rock().time).epsilon(1e-12));
+    }
+    CHECK(same.jet()->waterSteps() > 2 * same.rock().step); // several water steps per rock step
 }

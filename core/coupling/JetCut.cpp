@@ -111,6 +111,9 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
     if (water) {
         // Water steps until the clock is paid; the nozzle moves with the pick meanwhile.
         const size_t pickFirst = mWall.size();
+        // Owing several steps (f near 1), the last one lands on the rock's step, so that the water
+        // and the rock share one clock exactly; owing less than that, the water takes whole steps.
+        const bool land = mOwed >= 2.0 * mLastStable;
         double duration = 0;
         std::array<double, 3> nozzleImpulse{0.0, 0.0, 0.0};
         do {
@@ -122,7 +125,8 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
                                      rock.step, rock.time);
             }
             const std::array<double, 3> held = mNozzle->constrain(*mFluid);
-            const double dt = mFluid->stableTimeStep();
+            mLastStable = mFluid->stableTimeStep();
+            const double dt = land ? std::min(mLastStable, mOwed) : mLastStable;
             for (size_t a = 0; a < 3; ++a) nozzleImpulse[a] += held[a] * dt;
             // The pump cannot push against more than its pressure: the exit speed follows the
             // back pressure, relaxed over the time sound takes to cross the jet twice.

@@ -3,10 +3,12 @@
 // its wall, and the water's load on the rock (DESIGN §2.3).
 //
 // Coupling in time. The water needs a step about ten times shorter than the rock's. For every rock
-// step of dt the water owes f dt of its own time (f = `jet.coupling_rate`) and takes steps of its
-// own stable step while it owes any, so that its clock runs ahead of f times the rock's by less
-// than one water step; the rock carries the mean force of the last water steps until the next
-// ones (a rock step shorter than what the water owes takes no water step):
+// step of dt the water owes f dt of its own time (f = `jet.coupling_rate`) and takes steps while it
+// owes any. Owing several steps' worth, the last step lands on the rock's step, so the two clocks
+// meet exactly; owing less (f well below 1, where f dt is about one water step), it takes whole
+// stable steps and runs ahead of f times the rock's clock by less than one step, and a rock step
+// in which it owes nothing takes none. The rock carries the mean force of the last water steps
+// until the next ones:
 //   f = 1    both run on one clock: the impulse the water loses is the one the rock gains;
 //   f < 1    the water runs on a slower clock. The jet is quasi-steady in the pick's frame, so the
 //            water field is carried along with the pick by (1 - f) of each rock step's travel, and
@@ -101,7 +103,8 @@ class JetCut {
     const RockModel* mRock = nullptr; ///< the rock and tip of the current step, for the solid test
     Vec3 mTip{0.0, 0.0, 0.0};
     double mBackPressure = 0, mBackPressureTime = 1e-6, mSpeedTime = 0;
-    double mOwed = 0; ///< water time owed to the rock's clock, s (negative: the water is ahead)
+    double mOwed = 0;       ///< water time owed to the rock's clock, s (negative: the water is ahead)
+    double mLastStable = 0; ///< the water's last stable step, s
     bool mHaveLoad = false;
     JetStepReport mLoad;          ///< the mean load of the last water steps, held between them
     std::vector<NodeLoad> mLoads; ///< its node loads
