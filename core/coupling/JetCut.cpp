@@ -73,12 +73,11 @@ void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {
 
 JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVelocity, bool rockChanged) {
     const double h = rock.dynamics.voxel;
-    // The water's clock: it owes f dt of its time per rock step and steps at its own stable step,
-    // so it runs ahead of f times the rock's time by less than one of its steps. A rock step in
-    // which it owes nothing takes no water step and carries the last mean load (the node numbers
-    // of a load are only valid until the rock is renumbered, so a renumbering takes a step).
+    // The water's clock (see the header): a rock step in which the water owes nothing takes no
+    // water step and carries the last mean load. The node numbers of a load hold only until the
+    // rock is renumbered, so a renumbering, like the first call, takes a step.
     mOwed += mRate * rock.dt;
-    const bool water = mOwed > 0.0 || rockChanged || !mHaveLoad;
+    const bool water = mOwed > 0.0 || rockChanged || mWaterSteps == 0;
     if (water) {
         if (rockChanged || rock.erodedCells != mEroded || std::abs(tip[0] - mWallTipX) > 0.5 * h)
             rebuildWall(rock, tip);
@@ -148,7 +147,6 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         mLoad.forceOnRock = mWall.loads(rock, duration, mLoads);
         mLoad.forceOnPick = mPickWall.meanForce(duration);
         for (size_t a = 0; a < 3; ++a) mLoad.forceOnNozzle[a] = nozzleImpulse[a] / duration;
-        mHaveLoad = true;
     }
     report.forceOnRock = mLoad.forceOnRock;
     report.forceOnPick = mLoad.forceOnPick;

@@ -103,9 +103,8 @@ class JetCut {
     const RockModel* mRock = nullptr; ///< the rock and tip of the current step, for the solid test
     Vec3 mTip{0.0, 0.0, 0.0};
     double mBackPressure = 0, mBackPressureTime = 1e-6, mSpeedTime = 0;
-    double mOwed = 0;       ///< water time owed to the rock's clock, s (negative: the water is ahead)
-    double mLastStable = 0; ///< the water's last stable step, s
-    bool mHaveLoad = false;
+    double mOwed = 0;             ///< water time owed to the rock's clock, s (negative: the water is ahead)
+    double mLastStable = 0;       ///< the water's last stable step, s
     JetStepReport mLoad;          ///< the mean load of the last water steps, held between them
     std::vector<NodeLoad> mLoads; ///< its node loads
 };

@@ -114,6 +114,12 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
         mPointsOfMask.clear();
         mMaskVoxel = h;
     }
+    // The neighbour offsets; with one layer, bit b of a mask stands for around[b].
+    std::vector<std::array<int, 3>> around;
+    for (int a = -layers; a <= layers; ++a)
+        for (int b = -layers; b <= layers; ++b)
+            for (int q = -layers; q <= layers; ++q)
+                if (a || b || q) around.push_back({a, b, q});
     std::vector<uint32_t> mask(candidates.size(), 0);
     std::vector<std::vector<uint32_t>> points(masked ? 0 : candidates.size());
 #pragma omp parallel
@@ -123,19 +129,15 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
         for (size_t k = 0; k < candidates.size(); ++k) {
             const Ijk& c = rock.topology.cellIjk[candidates[k]];
             dead.clear();
-            uint32_t bits = 0, bit = 1;
-            for (int a = -layers; a <= layers; ++a)
-                for (int b = -layers; b <= layers; ++b)
-                    for (int q = -layers; q <= layers; ++q) {
-                        if (!(a || b || q)) continue;
-                        if (!live({c.i + a, c.j + b, c.k + q})) {
-                            if (masked)
-                                bits |= bit;
-                            else
-                                dead.push_back({a, b, q});
-                        }
-                        bit = masked ? bit << 1 : bit;
-                    }
+            uint32_t bits = 0;
+            for (size_t b = 0; b < around.size(); ++b) {
+                const auto& o = around[b];
+                if (live({c.i + o[0], c.j + o[1], c.k + o[2]})) continue;
+                if (masked)
+                    bits |= uint32_t(1) << b;
+                else
+                    dead.push_back(o);
+            }
             // Without a mask, any nonzero value says that the cell has a dead neighbour.
             mask[k] = masked ? bits : uint32_t(!dead.empty());
             if (!masked && !dead.empty()) pointsNearDead(dead, n, h, mReach, points[k]);
@@ -146,14 +148,8 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
         auto it = mPointsOfMask.find(mask[k]);
         if (it == mPointsOfMask.end()) {
             std::vector<std::array<int, 3>> dead;
-            uint32_t bit = 1;
-            for (int a = -1; a <= 1; ++a)
-                for (int b = -1; b <= 1; ++b)
-                    for (int q = -1; q <= 1; ++q) {
-                        if (!(a || b || q)) continue;
-                        if (mask[k] & bit) dead.push_back({a, b, q});
-                        bit <<= 1;
-                    }
+            for (size_t b = 0; b < around.size(); ++b)
+                if (mask[k] & (uint32_t(1) << b)) dead.push_back(around[b]);
             std::vector<uint32_t> found;
             pointsNearDead(dead, n, h, mReach, found);
             it = mPointsOfMask.emplace(mask[k], std::move(found)).first;
