@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <unordered_map>
 
 namespace jetpick {
 namespace {
@@ -228,24 +227,26 @@ void RockWall::accumulate(const sph::WcsphFluid& fluid, double dt) {
 std::array<double, 3> RockWall::loads(const RockModel& rock, double duration, std::vector<NodeLoad>& out) {
     out.clear();
     std::array<double, 3> total{0, 0, 0};
-    // One load per node, summed over its wetted cells in a fixed order.
-    std::unordered_map<uint32_t, size_t> at;
+    // One load per node, summed over its wetted cells in a fixed order; the node's entry through a
+    // table over the nodes that is all kNone between calls.
+    constexpr uint32_t kNone = ~uint32_t(0);
+    if (mNodeSlot.size() < rock.numNodes) mNodeSlot.assign(rock.numNodes, kNone);
     for (size_t k = 0; k < mCells.size(); ++k) {
         const double f[3] = {mImpulse[k][0] / duration, mImpulse[k][1] / duration, mImpulse[k][2] / duration};
         if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) continue;
         for (int a = 0; a < 8; ++a) {
             const uint32_t n = rock.topology.cellNodes[8 * size_t(mCells[k]) + size_t(a)];
-            auto it = at.find(n);
-            if (it == at.end()) {
-                at.emplace(n, out.size());
+            uint32_t& slot = mNodeSlot[n];
+            if (slot == kNone) {
+                slot = uint32_t(out.size());
                 out.push_back({n, {0.0, 0.0, 0.0}});
-                it = at.find(n);
             }
-            for (int c = 0; c < 3; ++c) out[it->second].f[c] += 0.125 * f[c];
+            for (int c = 0; c < 3; ++c) out[slot].f[c] += 0.125 * f[c];
         }
         for (int c = 0; c < 3; ++c) total[size_t(c)] += f[c];
         mImpulse[k] = {0.0, 0.0, 0.0};
     }
+    for (const NodeLoad& l : out) mNodeSlot[l.node] = kNone;
     return total;
 }
 

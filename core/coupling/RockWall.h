@@ -64,6 +64,7 @@ class RockWall {
     std::vector<std::array<double, 3>> mOffset;  ///< of each wall particle from its cell's origin, m
     std::vector<uint32_t> mSlot;                 ///< of each wall particle: its cell in mCells
     std::vector<std::array<double, 3>> mImpulse; ///< per entry of mCells, N s
+    std::vector<uint32_t> mNodeSlot;             ///< scratch of loads(): per rock node, its load
     /// The points of a cell kept for each mask of absent neighbours (one layer), for voxel mMaskVoxel.
     std::unordered_map<uint32_t, std::vector<uint32_t>> mPointsOfMask;
     double mMaskVoxel = 0;

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <unordered_map>
 
 namespace jetpick {
 namespace {
@@ -433,7 +432,7 @@ void nodePhase(RockModel& m) {
     const size_t nb = m.nodeBlockSegments.size() - 1;
     double* blockSum = m.nodeBlockSums.data();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
     for (size_t b = 0; b < nb; ++b) {
         // 2 x kinetic energy at the whole step, m v(n - 1/2) . v(n + 1/2): with the stored energy
         // at step n it is the energy leapfrog conserves exactly for a linear system. Also the
@@ -464,20 +463,28 @@ void nodePhase(RockModel& m) {
 /// boundaryPhase() visits them: from v(n - 1/2) and the node phase's v(n + 1/2) it knows the internal
 /// force without gathering it again.
 void saveBoundaryVelocities(RockModel& m) {
+    size_t fixedNodes = 0;
+    for (const VelocityBoundary& b : m.velocityBoundaries) fixedNodes += b.nodes.size();
+    const size_t nd = m.dashpots.size(), nl = m.nodeLoads.size();
     std::vector<double>& old = m.boundaryScratch;
-    old.clear();
-    auto save = [&](uint32_t n) {
-        old.push_back(m.vx[n]);
-        old.push_back(m.vy[n]);
-        old.push_back(m.vz[n]);
+    old.resize(3 * (fixedNodes + nd + nl));
+    auto save = [&](size_t slot, uint32_t n) {
+        old[3 * slot] = m.vx[n];
+        old[3 * slot + 1] = m.vy[n];
+        old[3 * slot + 2] = m.vz[n];
     };
+    size_t slot = 0;
     for (const VelocityBoundary& b : m.velocityBoundaries)
-        for (uint32_t n : b.nodes) save(n);
-    for (const Dashpot& d : m.dashpots) save(d.node);
-    for (const NodeLoad& l : m.nodeLoads) save(l.node);
+        for (uint32_t n : b.nodes) save(slot++, n);
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < nd; ++i) save(fixedNodes + i, m.dashpots[i].node);
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < nl; ++i) save(fixedNodes + nd + i, m.nodeLoads[i].node);
 }
 
-/// Returns the change of the whole-step kinetic energy caused by the boundary conditions.
+/// Returns the change of the whole-step kinetic energy caused by the boundary conditions. The
+/// dashpots and the loads (one of each at most per node) run in parallel over fixed blocks whose
+/// sums are added in block order: the result does not depend on the thread count.
 double boundaryPhase(RockModel& m) {
     double kineticFix = 0.0;
     const double dt = m.dt, nodeShare = m.cellMass / 8.0;
@@ -507,47 +514,74 @@ double boundaryPhase(RockModel& m) {
         b.reaction = reaction;
         m.energy.externalWork += work;
     }
-    double absorbed = 0.0, springWork = 0.0;
-    for (const Dashpot& d : m.dashpots) {
-        const double* vOld3 = saved;
-        saved += 3;
-        const int c = m.nodeCellCount[d.node];
-        if (c == 0) continue;
-        const double mass = c * nodeShare;
-        for (int i = 0; i < 3; ++i) {
-            double& vi = v[i][d.node];
-            const double vOld = vOld3[i];
-            const double fDt = vi - vOld; // dt f / m of the node phase
-            const double spring = -d.k[i] * (u[i][d.node] - dt * vi - d.rest[i]); // on u at step n
-            const double a = 0.5 * d.c[i] * dt / mass;
-            const double vNew = (vOld * (1.0 - a) + fDt + dt * spring / mass) / (1.0 + a);
-            u[i][d.node] += dt * (vNew - vi);
-            kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
-            vi = vNew;
-            const double vMid = 0.5 * (vOld + vNew);
-            absorbed += d.c[i] * vMid * vMid * dt;
-            springWork += spring * vMid * dt;
+
+    // Per block: kinetic fix, dashpot absorption, spring work, load work.
+    const size_t nd = m.dashpots.size(), nl = m.nodeLoads.size();
+    const size_t dashpotBlocks = numBlocks(nd), blocks = dashpotBlocks + numBlocks(nl);
+    std::vector<double>& sums = m.boundaryBlockSums;
+    sums.assign(4 * blocks, 0.0);
+    const double* dashpotSaved = saved;
+    const double* loadSaved = saved + 3 * nd;
+#pragma omp parallel for schedule(static)
+    for (size_t b = 0; b < dashpotBlocks; ++b) {
+        double fix = 0.0, absorbed = 0.0, springWork = 0.0;
+        for (size_t di = b * kBlock; di < std::min(nd, (b + 1) * kBlock); ++di) {
+            const Dashpot& d = m.dashpots[di];
+            const double* vOld3 = dashpotSaved + 3 * di;
+            const int c = m.nodeCellCount[d.node];
+            if (c == 0) continue;
+            const double mass = c * nodeShare;
+            for (int i = 0; i < 3; ++i) {
+                double& vi = v[i][d.node];
+                const double vOld = vOld3[i];
+                const double fDt = vi - vOld; // dt f / m of the node phase
+                const double spring = -d.k[i] * (u[i][d.node] - dt * vi - d.rest[i]); // on u at step n
+                const double a = 0.5 * d.c[i] * dt / mass;
+                const double vNew = (vOld * (1.0 - a) + fDt + dt * spring / mass) / (1.0 + a);
+                u[i][d.node] += dt * (vNew - vi);
+                fix += c * nodeShare * 0.5 * vOld * (vNew - vi);
+                vi = vNew;
+                const double vMid = 0.5 * (vOld + vNew);
+                absorbed += d.c[i] * vMid * vMid * dt;
+                springWork += spring * vMid * dt;
+            }
         }
+        sums[4 * b] = fix;
+        sums[4 * b + 1] = absorbed;
+        sums[4 * b + 2] = springWork;
+    }
+#pragma omp parallel for schedule(static)
+    for (size_t b = dashpotBlocks; b < blocks; ++b) {
+        double fix = 0.0, loadWork = 0.0;
+        const size_t first = (b - dashpotBlocks) * kBlock;
+        for (size_t li = first; li < std::min(nl, first + kBlock); ++li) {
+            const NodeLoad& l = m.nodeLoads[li];
+            const double* vOld3 = loadSaved + 3 * li;
+            const int c = m.nodeCellCount[l.node];
+            if (c == 0) continue;
+            const double mass = c * nodeShare;
+            for (int i = 0; i < 3; ++i) {
+                double& vi = v[i][l.node];
+                const double vOld = vOld3[i];
+                const double vNew = vi + dt * l.f[i] / mass;
+                u[i][l.node] += dt * (vNew - vi);
+                fix += c * nodeShare * 0.5 * vOld * (vNew - vi);
+                vi = vNew;
+                loadWork += l.f[i] * 0.5 * (vOld + vNew) * dt;
+            }
+        }
+        sums[4 * b] = fix;
+        sums[4 * b + 3] = loadWork;
+    }
+    double absorbed = 0.0, springWork = 0.0, loadWork = 0.0;
+    for (size_t b = 0; b < blocks; ++b) {
+        kineticFix += sums[4 * b];
+        absorbed += sums[4 * b + 1];
+        springWork += sums[4 * b + 2];
+        loadWork += sums[4 * b + 3];
     }
     m.energy.springs -= springWork;
     m.energy.boundary += absorbed;
-    double loadWork = 0.0;
-    for (const NodeLoad& l : m.nodeLoads) {
-        const double* vOld3 = saved;
-        saved += 3;
-        const int c = m.nodeCellCount[l.node];
-        if (c == 0) continue;
-        const double mass = c * nodeShare;
-        for (int i = 0; i < 3; ++i) {
-            double& vi = v[i][l.node];
-            const double vOld = vOld3[i];
-            const double vNew = vi + dt * l.f[i] / mass;
-            u[i][l.node] += dt * (vNew - vi);
-            kineticFix += c * nodeShare * 0.5 * vOld * (vNew - vi);
-            vi = vNew;
-            loadWork += l.f[i] * 0.5 * (vOld + vNew) * dt;
-        }
-    }
     m.loadWork += loadWork;
     m.energy.externalWork += loadWork;
     return kineticFix;
@@ -727,7 +761,7 @@ void cellPhase(RockModel& m) {
     const double erodePlastic = mat.erosionPlasticStrain;
     constexpr size_t kChunk = 64; // cells of a run per pass (a multiple of the lane width)
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
     for (size_t b = 0; b < nb; ++b) {
         CellPassSums<lanes::VecD> laneSums;
         CellPassSums<double> sums;
@@ -957,15 +991,21 @@ size_t rockMemoryBytes(const RockModel& m) {
 }
 
 void addNodeLoads(RockModel& m, const std::vector<NodeLoad>& loads) {
-    std::unordered_map<uint32_t, size_t> at;
-    for (size_t k = 0; k < m.nodeLoads.size(); ++k) at.emplace(m.nodeLoads[k].node, k);
+    // Each loaded node's entry, through a table over the nodes that is all kNoLoad between calls.
+    constexpr uint32_t kNoLoad = ~uint32_t(0);
+    std::vector<uint32_t>& at = m.nodeLoadSlot;
+    if (at.size() < m.numNodes) at.assign(m.numNodes, kNoLoad);
+    for (size_t k = 0; k < m.nodeLoads.size(); ++k) at[m.nodeLoads[k].node] = uint32_t(k);
     for (const NodeLoad& l : loads) {
-        const auto [it, added] = at.emplace(l.node, m.nodeLoads.size());
-        if (added)
+        uint32_t& slot = at[l.node];
+        if (slot == kNoLoad) {
+            slot = uint32_t(m.nodeLoads.size());
             m.nodeLoads.push_back(l);
-        else
-            for (int c = 0; c < 3; ++c) m.nodeLoads[it->second].f[c] += l.f[c];
+        } else {
+            for (int c = 0; c < 3; ++c) m.nodeLoads[slot].f[c] += l.f[c];
+        }
     }
+    for (const NodeLoad& l : m.nodeLoads) at[l.node] = kNoLoad;
 }
 
 } // namespace jetpick

@@ -146,7 +146,9 @@ struct RockModel {
     std::vector<uint32_t> cellBlockRuns;     ///< block b: runs [b], [b + 1]
     std::vector<uint32_t> nodeBlockSegments; ///< block b: segments [b], [b + 1]
     std::vector<double> cellBlockSums, nodeBlockSums;
-    std::vector<double> boundaryScratch; ///< half-step velocities of the boundary and load nodes
+    std::vector<double> boundaryScratch;   ///< half-step velocities of the boundary and load nodes
+    std::vector<double> boundaryBlockSums; ///< per-block sums of boundaryPhase()
+    std::vector<uint32_t> nodeLoadSlot;    ///< scratch of addNodeLoads(), per node
 };
 
 /// Builds a rock over `cells` (voxel coordinates; cell (i,j,k) spans [i h, (i+1) h] etc.).
