@@ -78,6 +78,36 @@ TEST_CASE("the wall is the sub-lattice within one support of the block's surface
     }
 }
 
+TEST_CASE("erosion out of the wall's reach leaves it intact; a rebuild gives the same wall", "[coupling]") {
+    // A 12-cell-long block, the wall's region over its first four cells only.
+    const double h = 1e-3, dx = 0.25e-3, reach = 0.6e-3;
+    auto rock = block(12, 4, 3, h);
+    const Box region{{0.0, -1.0, -1.0}, {4e-3, 1.0, 1.0}};
+    RockWall rw(dx, reach);
+    sph::WallParticles wall;
+    rw.rebuild(*rock, region, wall);
+    REQUIRE(rw.intact(*rock));
+    // The grown region reaches the cells up to x = 5 mm, their neighbours one more: a top cell at
+    // x = 8..9 mm is out of reach.
+    rock->status[rock->index->cellIndex({8, 1, -1})] = uint8_t(CellStatus::Eroded);
+    CHECK(rw.intact(*rock));
+    sph::WallParticles again;
+    RockWall fresh(dx, reach);
+    fresh.rebuild(*rock, region, again);
+    REQUIRE(again.size() == wall.size());
+    for (size_t p = 0; p < wall.size(); ++p) {
+        REQUIRE(again.owner[p] == wall.owner[p]);
+        REQUIRE(again.x[p] == wall.x[p]);
+        REQUIRE(again.y[p] == wall.y[p]);
+        REQUIRE(again.z[p] == wall.z[p]);
+    }
+    // A top cell next to the region's last cells changes the wall, and intact() says so.
+    rock->status[rock->index->cellIndex({5, 1, -1})] = uint8_t(CellStatus::Eroded);
+    CHECK_FALSE(rw.intact(*rock));
+    fresh.rebuild(*rock, region, again);
+    CHECK(again.size() != wall.size());
+}
+
 TEST_CASE("a support longer than a cell: the wall reaches into the cells below the surface", "[coupling]") {
     // 0.5 mm cells, 0.25 mm water (support 0.6 mm): the wall is two cells deep.
     const double h = 0.5e-3, dx = 0.25e-3, reach = 0.6e-3;

@@ -79,6 +79,10 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
     mOwed += mRate * rock.dt;
     const bool water = mOwed > 0.0 || rockChanged || mWaterSteps == 0;
     if (water) {
+        // Cells eroded out of the wall's reach leave it as it is (once there is a wall).
+        const bool built = mEroded != ~size_t(0);
+        if (built && !rockChanged && rock.erodedCells != mEroded && mWall.intact(rock))
+            mEroded = rock.erodedCells;
         if (rockChanged || rock.erodedCells != mEroded || std::abs(tip[0] - mWallTipX) > 0.5 * h)
             rebuildWall(rock, tip);
         else

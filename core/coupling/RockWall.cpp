@@ -95,10 +95,14 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
         at = (size_t(i) * size_t(dims[1]) + size_t(j)) * size_t(dims[2]) + size_t(k);
         return true;
     };
+    // The live cells of the box are all the wall depends on: intact() watches them.
+    mWatched.clear();
     for (size_t e = 0; e < rock.numCells; ++e) {
         size_t at = 0;
-        if (rock.status[e] == uint8_t(CellStatus::Active) && boxIndex(rock.topology.cellIjk[e], at))
+        if (rock.status[e] == uint8_t(CellStatus::Active) && boxIndex(rock.topology.cellIjk[e], at)) {
             liveBox[at] = 1;
+            mWatched.push_back(uint32_t(e));
+        }
     }
     const auto live = [&](const Ijk& c) {
         size_t at = 0;
@@ -174,6 +178,12 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
         mCells.push_back(e);
     }
     mImpulse.assign(mCells.size(), {0.0, 0.0, 0.0});
+}
+
+bool RockWall::intact(const RockModel& rock) const {
+    for (const uint32_t e : mWatched)
+        if (e >= rock.numCells || rock.status[e] != uint8_t(CellStatus::Active)) return false;
+    return true;
 }
 
 void RockWall::follow(const RockModel& rock, sph::WallParticles& wall) const {

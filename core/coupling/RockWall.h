@@ -46,6 +46,10 @@ class RockWall {
     /// Refills `wall` from the rock's live cells with a free face inside `region`; the rock's wall
     /// particles are the first size() entries.
     void rebuild(const RockModel& rock, const Box& region, sph::WallParticles& wall);
+    /// Whether every live cell the last rebuild() read (the cells with wall particles and their
+    /// neighbours within reach) is still live: if so, a rebuild over the same region gives the same
+    /// wall, and erosion elsewhere needs none. The rock must not have been renumbered since.
+    bool intact(const RockModel& rock) const;
     /// Moves the rock's wall particles with their cells (after a rock step).
     void follow(const RockModel& rock, sph::WallParticles& wall) const;
 
@@ -64,6 +68,7 @@ class RockWall {
     std::vector<std::array<double, 3>> mOffset;  ///< of each wall particle from its cell's origin, m
     std::vector<uint32_t> mSlot;                 ///< of each wall particle: its cell in mCells
     std::vector<std::array<double, 3>> mImpulse; ///< per entry of mCells, N s
+    std::vector<uint32_t> mWatched;              ///< the live cells the last rebuild read
     std::vector<uint32_t> mNodeSlot;             ///< scratch of loads(): per rock node, its load
     /// The points of a cell kept for each mask of absent neighbours (one layer), for voxel mMaskVoxel.
     std::unordered_map<uint32_t, std::vector<uint32_t>> mPointsOfMask;
