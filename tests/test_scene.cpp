@@ -226,12 +226,14 @@ TEST_CASE("fidelity presets set the resolution from the depth and the jet radius
     CHECK(s.water.particleSpacing == Approx(0.625e-3 / 3)); // voxel / 3 is below R / 3
     s.pick.depth = 10e-3;
     CHECK(s.pick.speedUp == 300.0);
+    CHECK(s.rock.bandDepths == 2.0);
     applyFidelity(s, "standard"); // the built-in default scene
     const SceneDesc defaults;
     CHECK(s.rock.voxelSize == Approx(defaults.rock.voxelSize));
     CHECK(s.water.particleSpacing == Approx(defaults.water.particleSpacing));
     CHECK(s.pick.speedUp == defaults.pick.speedUp);
     CHECK(s.jet.couplingRate == defaults.jet.couplingRate);
+    CHECK(s.rock.bandDepths == defaults.rock.bandDepths);
     s.pick.depth = 5e-3;
     applyFidelity(s, "fine");
     CHECK(s.rock.voxelSize == Approx(5e-3 / 16));

@@ -8,13 +8,13 @@ namespace {
 
 struct Preset {
     const char* name;
-    double depthsPerVoxel, spacingPerVoxel, spacingPerRadius, speedUp, couplingRate;
+    double depthsPerVoxel, spacingPerVoxel, spacingPerRadius, speedUp, couplingRate, bandDepths;
 };
 
 constexpr Preset kPresets[] = {
-    {"fast", 8.0, 3.0, 3.0, 300.0, 0.1},
-    {"standard", 10.0, 5.0, 5.0, 300.0, 0.1},
-    {"fine", 16.0, 4.0, 8.0, 100.0, 0.3},
+    {"fast", 8.0, 3.0, 3.0, 300.0, 0.1, 2.0},
+    {"standard", 10.0, 5.0, 5.0, 300.0, 0.1, 3.0},
+    {"fine", 16.0, 4.0, 8.0, 100.0, 0.3, 3.0},
 };
 
 } // namespace
@@ -39,6 +39,7 @@ void applyFidelity(SceneDesc& scene, const std::string& level) {
         std::min(voxel / it->spacingPerVoxel, scene.jet.radius / it->spacingPerRadius);
     scene.pick.speedUp = it->speedUp;
     scene.jet.couplingRate = it->couplingRate;
+    scene.rock.bandDepths = it->bandDepths;
 }
 
 } // namespace jetpick
