@@ -7,6 +7,7 @@
 //   jetpick verify                                # every verification case
 //   jetpick verify ucs wave --json
 //   jetpick bench --json
+//   jetpick sweep study.toml --out runs/study --fidelity fast --jobs 2
 //   jetpick scene --print-defaults
 //
 // Exit codes: 0 success, 1 failed verification, 2 bad input, 3 numerical failure, 4 I/O error.
@@ -15,6 +16,7 @@
 #include "Progress.h"
 #include "RunCommon.h"
 #include "SceneFile.h"
+#include "Sweep.h"
 #include "coupling/JetLayout.h"
 #include "jetpick_version.h"
 #include "pick/PickGeometry.h"
@@ -485,6 +487,20 @@ int main(int argc, char** argv) {
     benchCmd->add_option("--size", benchSize, "rock block edge in cells (default 60: 216000 cells)");
     benchCmd->add_option("--steps", benchSteps, "steps per repeat (default 100)");
 
+    SweepOptions sweep;
+    auto* sweepCmd = app.add_subcommand("sweep", "run a parameter study from a sweep file");
+    sweepCmd->add_option("file", sweep.file, "sweep file (TOML)")->required();
+    sweepCmd->add_option("--out", sweep.out, "sweep folder")->required();
+    sweepCmd->add_option("--fidelity", sweep.fidelity,
+                         "resolution preset for every run (under the sweep's keys)");
+    sweepCmd->add_option("--jobs", sweep.jobs,
+                         "runs at once (default 1); the threads are split between them");
+    sweepCmd->add_option("--threads", sweep.threads, "threads in all (0: all cores)");
+    sweepCmd->add_flag("--resume", sweep.resume, "skip runs whose summary.json says completed");
+    sweepCmd->add_flag("--expand", sweep.expand,
+                       "write index.csv, the scenes, commands.txt (GNU parallel) and slurm.sh, run nothing");
+    sweepCmd->add_flag("--quiet", sweep.quiet, "no progress output");
+
     bool printDefaults = false;
     std::string checkFile;
     auto* sceneCmd = app.add_subcommand("scene", "scene keys and checks");
@@ -511,6 +527,7 @@ int main(int argc, char** argv) {
         if (verifyCmd->parsed())
             return verifyCommand(verifyNames, verifyList, verifyJson, verifyOverrides, verifyThreads);
         if (benchCmd->parsed()) return benchCommand(benchJson, benchThreads, benchSize, benchSteps);
+        if (sweepCmd->parsed()) return sweepCommand(sweep);
         if (sceneCmd->parsed()) {
             if (printLayouts) {
                 SceneDesc scene;

@@ -4,6 +4,7 @@ add_library(jetpick_io
   Output.cpp
   Progress.cpp
   SceneFile.cpp
+  SweepFile.cpp
   VdbFile.cpp
 )
 target_include_directories(jetpick_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -26,22 +26,6 @@ int lineOf(const toml::node& node) {
     return static_cast<int>(node.source().begin.line);
 }
 
-/// toml++ 3.3 (Debian 12) can crash on malformed UTF-8, and scene files need nothing but ASCII:
-/// reject any other byte before the parser sees it.
-void rejectNonAscii(const std::string& text, const std::string& name) {
-    int line = 1;
-    for (size_t i = 0; i < text.size(); ++i) {
-        const auto c = static_cast<unsigned char>(text[i]);
-        if (c == '\n') ++line;
-        if (c >= 0x80 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t')) {
-            std::ostringstream os;
-            os << "byte 0x" << std::hex << int(c) << " at offset " << std::dec << i
-               << " is not printable ASCII; scene files must be plain ASCII";
-            throw InputError(name, line, "", os.str());
-        }
-    }
-}
-
 std::string typeName(const toml::node& n) {
     switch (n.type()) {
     case toml::node_type::string:
@@ -161,7 +145,22 @@ void checkRelations(const SceneDesc& s, const std::string& origin, const KeyLine
 } // namespace
 
 InputError::InputError(std::string f, int l, std::string k, const std::string& message)
-    : std::runtime_error(describe(f, l, k, message)), file(std::move(f)), line(l), key(std::move(k)) {}
+    : std::runtime_error(describe(f, l, k, message)), file(std::move(f)), line(l), key(std::move(k)),
+      reason(message) {}
+
+void rejectNonAscii(const std::string& text, const std::string& name) {
+    int line = 1;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        if (c == '\n') ++line;
+        if (c >= 0x80 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t')) {
+            std::ostringstream os;
+            os << "byte 0x" << std::hex << int(c) << " at offset " << std::dec << i
+               << " is not printable ASCII; scene files must be plain ASCII";
+            throw InputError(name, line, "", os.str());
+        }
+    }
+}
 
 SceneDesc parseSceneText(const std::string& text, const std::string& name) {
     rejectNonAscii(text, name);

@@ -15,10 +15,15 @@ namespace jetpick {
 class InputError : public std::runtime_error {
   public:
     InputError(std::string file, int line, std::string key, const std::string& message);
-    std::string file; ///< path, or "--set" for an override
-    int line;         ///< 1-based; 0 when unknown
-    std::string key;  ///< full dotted key, empty when none applies
+    std::string file;   ///< path, or "--set" for an override
+    int line;           ///< 1-based; 0 when unknown
+    std::string key;    ///< full dotted key, empty when none applies
+    std::string reason; ///< the message without the place
 };
+
+/// Throws InputError unless `text` is printable ASCII (toml++ 3.3 can crash on malformed UTF-8, and
+/// scene and sweep files need nothing else); `name` is used in the message.
+void rejectNonAscii(const std::string& text, const std::string& name);
 
 /// Reads a scene file over the defaults. Throws InputError.
 SceneDesc readSceneFile(const std::string& path);

@@ -13,6 +13,7 @@ add_executable(jetpick_tests
   test_scene.cpp
   test_solver.cpp
   test_sph.cpp
+  test_sweep.cpp
   test_verify.cpp
 )
 target_link_libraries(jetpick_tests PRIVATE jetpick_core jetpick_io jetpick_warnings Catch2::Catch2

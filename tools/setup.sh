@@ -7,7 +7,7 @@ packages=(
   g++ cmake pkg-config git clang-format
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libeigen3-dev libfftw3-dev
   catch2 libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-  python3 python3-numpy python3-matplotlib python3-scipy python3-meshio
+  python3 python3-numpy python3-matplotlib python3-scipy python3-meshio parallel
 )
 
 missing=()

@@ -1,0 +1,375 @@
+#include "Sweep.h"
+
+#include "Output.h"
+#include "RunCommon.h"
+#include "SceneFile.h"
+#include "SweepFile.h"
+#include "sim/Fidelity.h"
+
+#include <chrono>
+#include <cmath>
+#include <fcntl.h>
+#include <filesystem>
+#include <fmt/core.h>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <omp.h>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace jetpick::driver {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepRun {
+    std::string name;
+    bool baseline = false;           ///< added as another run's pick alone
+    std::vector<std::string> sets;   ///< the overrides, in order
+    std::vector<std::string> values; ///< the swept values ("" for an added baseline)
+    int baselineOf = -1;             ///< index of its pick-alone run; -1 without a jet
+    std::string sceneText;           ///< base scene and overrides, resolved, without the preset
+};
+
+/// A scene with the preset applied the way `jetpick run` applies it: overrides, preset from the
+/// resulting depth, overrides again.
+SceneDesc resolve(const SweepPlan& plan, const std::vector<std::string>& sets, const std::string& fidelity) {
+    SceneDesc scene = plan.baseScene.empty() ? SceneDesc{} : readSceneFile(plan.baseScene);
+    for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
+    if (!fidelity.empty()) {
+        applyFidelity(scene, fidelity);
+        for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
+    }
+    return scene;
+}
+
+/// What decides a run's pick-alone twin: the scene with the water and the jet left out.
+std::string aloneKey(SceneDesc scene) {
+    scene.jet = JetDesc{};
+    scene.water = WaterDesc{};
+    scene.jet.mode = "none";
+    return sceneToToml(scene, false);
+}
+
+std::string shellQuote(const std::string& s) {
+    if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                          "._-/=+:,") == std::string::npos)
+        return s;
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+/// The `jetpick run` arguments of a run, with paths under `root` ("" for relative ones).
+std::vector<std::string> runArguments(const std::string& exe, const SweepRun& r, const SweepOptions& opt,
+                                      const std::string& root, int threads) {
+    const std::string at = root.empty() ? "" : root + "/";
+    std::vector<std::string> a = {exe, "run", at + "scenes/" + r.name + ".toml"};
+    if (!opt.fidelity.empty()) a.insert(a.end(), {"--fidelity", opt.fidelity});
+    // The overrides again, so that an explicit resolution knob wins over the preset as on the
+    // command line.
+    for (const std::string& s : r.sets) a.insert(a.end(), {"--set", s});
+    a.insert(a.end(), {"--out", at + "runs/" + r.name, "--threads", std::to_string(threads), "--quiet"});
+    return a;
+}
+
+json readSummary(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return json();
+    try {
+        return json::parse(in);
+    } catch (const json::exception&) {
+        return json();
+    }
+}
+
+bool completed(const std::string& dir) {
+    const json s = readSummary(dir + "/summary.json");
+    return s.is_object() && s.value("status", "") == "completed";
+}
+
+/// Starts `args` with its output in `log`; returns the child's pid, or -1.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    return rc == 0 ? pid : -1;
+}
+
+std::string number(const json& j, const char* key) {
+    if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "";
+    return fmt::format("{}", j[key].get<double>());
+}
+
+/// results.csv from the runs' summaries.
+void writeResults(const std::string& out, const SweepPlan& plan, const std::vector<SweepRun>& runs,
+                  const std::map<std::string, std::string>& failures) {
+    std::ostringstream os;
+    os << "run,kind,status";
+    for (const SweepAxis& a : plan.axes) os << "," << csvField(a.key);
+    os << ",mode,pressure_MPa,depth_mm,distance_mm,fidelity,Fc_mean_N,Fc_std_N,Fc_peak_N,Fc_max_N,"
+          "Fn_mean_N,Fs_mean_N,chips,chip_spacing_mm,groove_area_mm2,groove_width_mm,groove_depth_mm,"
+          "groove_volume_mm3,specific_energy_MJ_per_m3,jet_force_on_rock_N,wall_s,baseline,"
+          "decrease_rate_pct\n";
+    std::vector<json> summaries;
+    for (const SweepRun& r : runs)
+        summaries.push_back(readSummary(out + "/runs/" + r.name + "/summary.json"));
+    auto meanFc = [&](size_t k) -> double {
+        const json& s = summaries[k];
+        if (!s.is_object() || s.value("status", "") != "completed") return std::nan("");
+        return s["force"].value("cutting_mean_N", std::nan(""));
+    };
+    for (size_t k = 0; k < runs.size(); ++k) {
+        const SweepRun& r = runs[k];
+        const json& s = summaries[k];
+        std::string status = s.is_object() ? s.value("status", "unknown") : "missing";
+        if (auto f = failures.find(r.name); f != failures.end()) status = f->second;
+        os << r.name << "," << (r.baseline ? "baseline" : "run") << "," << csvField(status);
+        for (size_t a = 0; a < plan.axes.size(); ++a) os << "," << csvField(r.values[a]);
+        const json empty = json::object();
+        const json& force = s.is_object() && s.contains("force") ? s["force"] : empty;
+        const json& groove = s.is_object() && s.contains("groove") ? s["groove"] : empty;
+        const json& jet = s.is_object() && s.contains("jet") ? s["jet"] : empty;
+        const json& timing = s.is_object() && s.contains("timing") ? s["timing"] : empty;
+        os << "," << (s.is_object() ? csvField(s.value("mode", "")) : "") << "," << number(s, "pressure_MPa")
+           << "," << number(s, "depth_mm") << "," << number(s, "distance_mm") << ","
+           << (s.is_object() ? csvField(s.value("fidelity", "")) : "") << ","
+           << number(force, "cutting_mean_N") << "," << number(force, "cutting_std_N") << ","
+           << number(force, "cutting_peak_N") << "," << number(force, "cutting_max_N") << ","
+           << number(force, "normal_mean_N") << "," << number(force, "lateral_mean_N") << ","
+           << number(force, "chips") << "," << number(force, "chip_spacing_mm") << ","
+           << number(groove, "area_mm2") << "," << number(groove, "width_mm") << ","
+           << number(groove, "depth_mm") << "," << number(groove, "volume_mm3") << ","
+           << number(s, "specific_energy_MJ_per_m3") << "," << number(jet, "force_on_rock_mean_N") << ","
+           << number(timing, "wall_s") << ",";
+        if (r.baselineOf >= 0) {
+            os << runs[size_t(r.baselineOf)].name << ",";
+            const double alone = meanFc(size_t(r.baselineOf)), with = meanFc(k);
+            if (std::isfinite(alone) && std::isfinite(with) && alone != 0.0)
+                os << fmt::format("{}", 100.0 * (alone - with) / alone);
+        } else {
+            os << ",";
+        }
+        os << "\n";
+    }
+    writeTextAtomic(out + "/results.csv", os.str());
+}
+
+} // namespace
+
+int sweepCommand(const SweepOptions& opt) {
+    // 1. The plan and every run's scene, checked before anything is written.
+    SweepPlan plan;
+    std::vector<SweepRun> runs;
+    try {
+        plan = readSweepFile(opt.file);
+        if (!opt.fidelity.empty()) {
+            SceneDesc probe;
+            try {
+                applyFidelity(probe, opt.fidelity);
+            } catch (const std::invalid_argument& e) {
+                std::cerr << "jetpick: --fidelity: " << e.what() << "\n";
+                return kBadInput;
+            }
+        }
+        if (opt.jobs < 1 || opt.jobs > 256) {
+            std::cerr << "jetpick: --jobs: " << opt.jobs << " is not a process count (1..256)\n";
+            return kBadInput;
+        }
+        if (opt.threads < 0 || opt.threads > 1024) {
+            std::cerr << "jetpick: --threads: " << opt.threads
+                      << " is not a thread count (1..1024, 0 = all)\n";
+            return kBadInput;
+        }
+        const std::vector<SweepPoint> points = sweepPoints(plan);
+        std::map<std::string, int> alone; // aloneKey -> run index
+        std::vector<std::string> keys;
+        std::vector<bool> withJet;
+        for (size_t k = 0; k < points.size(); ++k) {
+            SweepRun r;
+            r.name = fmt::format("run-{:04d}", k + 1);
+            r.sets = points[k].overrides;
+            r.values = points[k].values;
+            SceneDesc scene;
+            try {
+                scene = resolve(plan, r.sets, opt.fidelity);
+                validateScene(scene, opt.file);
+                r.sceneText = sceneToToml(resolve(plan, r.sets, ""), false);
+            } catch (const InputError& e) {
+                std::string values;
+                for (size_t a = 0; a < plan.axes.size(); ++a)
+                    values += (a ? ", " : "") + plan.axes[a].key + " = " + r.values[a];
+                throw InputError(opt.file, 0, e.key, r.name + " (" + values + "): " + e.reason);
+            }
+            keys.push_back(aloneKey(scene));
+            withJet.push_back(scene.jet.mode != "none");
+            if (!withJet.back()) alone.emplace(keys.back(), int(k));
+            runs.push_back(std::move(r));
+        }
+        // The pick alone for each run with a jet: one of the sweep's own runs, or one added.
+        int added = 0;
+        const size_t swept = runs.size();
+        for (size_t k = 0; k < swept; ++k) {
+            if (!withJet[k]) continue;
+            auto it = alone.find(keys[k]);
+            if (it == alone.end()) {
+                SweepRun b;
+                b.name = fmt::format("alone-{:04d}", ++added);
+                b.baseline = true;
+                b.sets = runs[k].sets;
+                b.sets.push_back("jet.mode=none");
+                b.values.assign(plan.axes.size(), "");
+                b.sceneText = sceneToToml(resolve(plan, b.sets, ""), false);
+                it = alone.emplace(keys[k], int(runs.size())).first;
+                runs.push_back(std::move(b));
+            }
+            runs[k].baselineOf = it->second;
+        }
+    } catch (const InputError& e) {
+        std::cerr << "jetpick: " << e.what() << "\n";
+        return kBadInput;
+    }
+
+    const int total = opt.threads > 0 ? opt.threads : omp_get_num_procs();
+    const int threads = std::max(1, total / opt.jobs);
+    std::string exe;
+    try {
+        exe = fs::canonical("/proc/self/exe").string();
+    } catch (const fs::filesystem_error&) {
+        exe = "jetpick";
+    }
+
+    // 2. The run list: index, scenes, command lines, the job array.
+    const std::string out = opt.out;
+    try {
+        makeDirectory(out + "/scenes");
+        makeDirectory(out + "/runs");
+        std::ostringstream index, commands;
+        index << "run,kind";
+        for (const SweepAxis& a : plan.axes) index << "," << csvField(a.key);
+        index << ",baseline,scene,out\n";
+        for (const SweepRun& r : runs) {
+            writeTextAtomic(out + "/scenes/" + r.name + ".toml",
+                            "# " + r.name + " of sweep " + opt.file + ": base scene and overrides, resolved" +
+                                (opt.fidelity.empty() ? "" : " (the preset goes on the command line)") +
+                                ".\n" + r.sceneText);
+            index << r.name << "," << (r.baseline ? "baseline" : "run");
+            for (const std::string& v : r.values) index << "," << csvField(v);
+            index << "," << (r.baselineOf >= 0 ? runs[size_t(r.baselineOf)].name : "") << ",scenes/" << r.name
+                  << ".toml,runs/" << r.name << "\n";
+            std::string line;
+            for (const std::string& a : runArguments(exe, r, opt, "", threads))
+                line += (line.empty() ? "" : " ") + shellQuote(a);
+            commands << line << " > runs/" << r.name << ".log 2>&1\n";
+        }
+        writeTextAtomic(out + "/index.csv", index.str());
+        writeTextAtomic(out + "/commands.txt", commands.str());
+        writeTextAtomic(out + "/slurm.sh",
+                        fmt::format("#!/bin/bash\n"
+                                    "# The sweep as a Slurm job array: task i runs line i of commands.txt.\n"
+                                    "# Submit from anywhere: sbatch {0}/slurm.sh. Then `jetpick sweep ... "
+                                    "--resume` in place collects results.csv without rerunning.\n"
+                                    "#SBATCH --job-name=jetpick-sweep\n"
+                                    "#SBATCH --array=1-{1}\n"
+                                    "#SBATCH --cpus-per-task={2}\n"
+                                    "cd {3}\n"
+                                    "eval \"$(sed -n \"${{SLURM_ARRAY_TASK_ID}}p\" commands.txt)\"\n",
+                                    out, runs.size(), threads, shellQuote(fs::absolute(out).string())));
+        fs::permissions(out + "/slurm.sh",
+                        fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                        fs::perm_options::add);
+    } catch (const std::exception& e) {
+        std::cerr << "jetpick: " << e.what() << "\n";
+        return kIo;
+    }
+    const size_t baselines =
+        size_t(std::count_if(runs.begin(), runs.end(), [](const SweepRun& r) { return r.baseline; }));
+    if (opt.expand) {
+        std::cout << fmt::format("{}: {} runs ({} of them the pick alone, added) in {}: index.csv, scenes/, "
+                                 "commands.txt (cd {} && parallel -j {} < commands.txt), slurm.sh\n",
+                                 opt.file, runs.size(), baselines, out, out, opt.jobs);
+        return kOk;
+    }
+
+    // 3. The runs, `jobs` processes at once.
+    std::vector<size_t> pending;
+    for (size_t k = 0; k < runs.size(); ++k)
+        if (!(opt.resume && completed(out + "/runs/" + runs[k].name))) pending.push_back(k);
+    if (!opt.quiet)
+        std::cout << fmt::format(
+                         "{}: {} runs ({} added pick-alone), {} to run, {} at a time on {} thread{} each\n",
+                         opt.file, runs.size(), baselines, pending.size(), opt.jobs, threads,
+                         threads == 1 ? "" : "s")
+                  << std::flush;
+    const std::string root = fs::absolute(out).string();
+    std::map<pid_t, std::pair<size_t, std::chrono::steady_clock::time_point>> running;
+    std::map<std::string, std::string> failures;
+    size_t next = 0, done = 0;
+    while (next < pending.size() || !running.empty()) {
+        while (next < pending.size() && running.size() < size_t(opt.jobs)) {
+            const size_t k = pending[next++];
+            const SweepRun& r = runs[k];
+            const pid_t pid =
+                spawn(runArguments(exe, r, opt, root, threads), root + "/runs/" + r.name + ".log");
+            if (pid < 0) {
+                failures[r.name] = "failed to start";
+                ++done;
+                continue;
+            }
+            running[pid] = {k, std::chrono::steady_clock::now()};
+        }
+        if (running.empty()) continue;
+        int status = 0;
+        const pid_t pid = waitpid(-1, &status, 0);
+        auto it = running.find(pid);
+        if (it == running.end()) continue;
+        const SweepRun& r = runs[it->second.first];
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
+        running.erase(it);
+        ++done;
+        const int code =
+            WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+        if (code != 0) failures[r.name] = fmt::format("failed (exit {}, see runs/{}.log)", code, r.name);
+        if (!opt.quiet)
+            std::cout << fmt::format("[{}/{}] {} {} in {:.0f} s\n", done, pending.size(), r.name,
+                                     code == 0 ? "completed" : fmt::format("failed (exit {})", code), seconds)
+                      << std::flush;
+    }
+
+    // 4. The results, from the summaries alone.
+    try {
+        writeResults(out, plan, runs, failures);
+    } catch (const std::exception& e) {
+        std::cerr << "jetpick: " << e.what() << "\n";
+        return kIo;
+    }
+    if (!failures.empty()) {
+        for (const auto& [name, why] : failures)
+            std::cerr << "jetpick: sweep: " << name << " " << why << "\n";
+        return kNumerical;
+    }
+    if (!opt.quiet) std::cout << "results: " << out << "/results.csv\n";
+    return kOk;
+}
+
+} // namespace jetpick::driver

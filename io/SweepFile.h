@@ -1,0 +1,50 @@
+#pragma once
+// Sweep files (TOML): a parameter study as lists or ranges of scene keys (DESIGN §4, `jetpick sweep`).
+//
+//   scene = "base.toml"        # optional base scene, relative to the sweep file
+//   combine = "product"        # every combination (default), or "list": run k takes entry k of each
+//   [set]                      # optional: keys every run sets
+//   "pick.travel_mm" = 40
+//   [vary]                     # the swept keys, in file units; the first varies slowest
+//   "jet.mode" = ["none", "JCP"]
+//   "jet.pressure_MPa" = [25, 40, 50, 60]
+//   "pick.depth_mm" = { from = 5, to = 20, step = 5 }
+//
+// Each key and value is checked against the scene's parameter table as it is read, so a bad entry
+// is an InputError naming the sweep file, the line and the key, before any run starts.
+
+#include <string>
+#include <vector>
+
+namespace jetpick {
+
+/// One swept key and its values, as `--set` value text in the key's file unit.
+struct SweepAxis {
+    std::string key;
+    std::vector<std::string> values;
+    int line = 0; ///< in the sweep file
+};
+
+struct SweepPlan {
+    std::string path;               ///< the sweep file
+    std::string baseScene;          ///< path of the base scene (resolved against the file), or ""
+    bool product = true;            ///< false: "list"
+    std::vector<std::string> fixed; ///< key=value overrides every run takes first
+    std::vector<SweepAxis> axes;    ///< in file order
+};
+
+/// One run of a sweep: its overrides (the fixed ones, then its swept values) and the swept values.
+struct SweepPoint {
+    std::vector<std::string> overrides;
+    std::vector<std::string> values; ///< one per axis
+};
+
+/// Reads a sweep file. Throws InputError.
+SweepPlan readSweepFile(const std::string& path);
+/// Parses a sweep from text; `name` is used in messages and `dir` resolves the base scene's path.
+SweepPlan parseSweepText(const std::string& text, const std::string& name, const std::string& dir);
+
+/// The runs of a plan, the first axis varying slowest (product) or entry by entry (list).
+std::vector<SweepPoint> sweepPoints(const SweepPlan& plan);
+
+} // namespace jetpick

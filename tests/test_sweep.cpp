@@ -1,0 +1,201 @@
+// Sweep files and `jetpick sweep`: the runs a file means, the baselines, --jobs, --resume, --expand
+// through GNU parallel, and bad input.
+#include "SceneFile.h"
+#include "SweepFile.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+using namespace jetpick;
+namespace fs = std::filesystem;
+
+namespace {
+
+int shell(const std::string& command) {
+    const int rc = std::system(command.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+fs::path freshDir(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("jetpick_test_sweep_" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+    std::ofstream(p) << text;
+}
+
+/// results.csv or index.csv as rows of column name -> value.
+std::vector<std::map<std::string, std::string>> readCsv(const fs::path& p) {
+    std::ifstream in(p);
+    std::string line;
+    std::vector<std::string> header;
+    std::vector<std::map<std::string, std::string>> rows;
+    auto split = [](const std::string& s) {
+        std::vector<std::string> f;
+        std::stringstream ss(s);
+        std::string x;
+        while (std::getline(ss, x, ',')) f.push_back(x);
+        if (!s.empty() && s.back() == ',') f.emplace_back();
+        return f;
+    };
+    if (std::getline(in, line)) header = split(line);
+    while (std::getline(in, line)) {
+        const auto f = split(line);
+        std::map<std::string, std::string> row;
+        for (size_t i = 0; i < header.size(); ++i) row[header[i]] = i < f.size() ? f[i] : "";
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+double summaryFc(const fs::path& run) {
+    std::ifstream in(run / "summary.json");
+    const auto s = nlohmann::json::parse(in);
+    return s["force"]["cutting_mean_N"].get<double>();
+}
+
+const std::string kTiny = "[set]\n\"pick.travel_mm\" = 5\n\"pick.depth_mm\" = 8\n";
+
+} // namespace
+
+TEST_CASE("a sweep is the product of its keys, the first varying slowest", "[sweep]") {
+    const SweepPlan plan = parseSweepText("[set]\n\"pick.travel_mm\" = 40\n"
+                                          "[vary]\n\"jet.mode\" = [\"none\", \"JCP\"]\n"
+                                          "\"jet.pressure_MPa\" = { from = 25, to = 60, step = 17.5 }\n",
+                                          "s.toml", "");
+    REQUIRE(plan.axes.size() == 2);
+    CHECK(plan.axes[0].key == "jet.mode");
+    CHECK(plan.axes[1].values == std::vector<std::string>{"25", "42.5", "60"});
+    const auto points = sweepPoints(plan);
+    REQUIRE(points.size() == 6);
+    CHECK(points[0].overrides ==
+          std::vector<std::string>{"pick.travel_mm=40", "jet.mode=none", "jet.pressure_MPa=25"});
+    CHECK(points[1].values == std::vector<std::string>{"none", "42.5"});
+    CHECK(points[3].values == std::vector<std::string>{"JCP", "25"});
+    CHECK(points[5].values == std::vector<std::string>{"JCP", "60"});
+    // The overrides are what `--set` takes.
+    SceneDesc s;
+    for (size_t i = 0; i < points[4].overrides.size(); ++i)
+        applyOverride(s, points[4].overrides[i], int(i) + 1);
+    CHECK(s.jet.mode == "JCP");
+    CHECK(s.jet.pressure == Approx(42.5e6));
+    CHECK(s.pick.travel == Approx(40e-3));
+
+    // A list takes entry k of every key.
+    const SweepPlan list = parseSweepText("combine = \"list\"\n[vary]\n\"pick.depth_mm\" = [5, 10]\n"
+                                          "\"jet.mode\" = [\"JFP\", \"JSP\"]\n",
+                                          "l.toml", "");
+    const auto pairs = sweepPoints(list);
+    REQUIRE(pairs.size() == 2);
+    CHECK(pairs[1].values == std::vector<std::string>{"10", "JSP"});
+}
+
+TEST_CASE("a bad sweep file names the file, the line and the key", "[sweep]") {
+    auto fails = [](const std::string& text, int line, const std::string& key) {
+        try {
+            parseSweepText(text, "bad.toml", "");
+        } catch (const InputError& e) {
+            CHECK(e.file == "bad.toml");
+            CHECK(e.line == line);
+            CHECK(e.key == key);
+            return;
+        }
+        FAIL("no error for:\n" << text);
+    };
+    fails("[vary]\n\"pick.depth_mm\" = [5]\n\"rock.colour\" = [1, 2]\n", 3, "rock.colour");
+    fails("[vary]\n\"pick.depth_mm\" = [5, -1]\n", 2, "pick.depth_mm"); // out of range
+    fails("[vary]\n\"jet.mode\" = [\"JXP\"]\n", 2, "jet.mode");         // not a mode
+    fails("[vary]\n\"pick.depth_mm\" = { from = 5, to = 2, step = 1 }\n", 2, "pick.depth_mm");
+    fails("[set]\n\"pick.travel_mm\" = \"long\"\n[vary]\n\"jet.mode\" = [\"JCP\"]\n", 2, "pick.travel_mm");
+    fails("combine = \"list\"\n[vary]\n\"pick.depth_mm\" = [5, 10]\n\"jet.mode\" = [\"JFP\"]\n", 0,
+          "jet.mode");
+    fails("repeat = 3\n[vary]\n\"jet.mode\" = [\"JCP\"]\n", 1, "repeat");
+    fails("[set]\n\"pick.travel_mm\" = 4\n", 0, "vary");
+}
+
+TEST_CASE("jetpick sweep: runs, pick-alone baselines, decrease rates, --resume", "[sweep][cli]") {
+    const fs::path dir = freshDir("run");
+    writeFile(dir / "s.toml", kTiny + "[vary]\n\"jet.mode\" = [\"none\", \"JCP\"]\n");
+    const std::string sweep = std::string(JETPICK_BINARY) + " sweep " + (dir / "s.toml").string() +
+                              " --out " + (dir / "out").string() + " --fidelity fast --quiet";
+    REQUIRE(shell(sweep + " --jobs 2") == 0);
+    const auto rows = readCsv(dir / "out" / "results.csv");
+    REQUIRE(rows.size() == 2); // the sweep's own pick-alone run is the JCP run's baseline
+    CHECK(rows[0].at("jet.mode") == "none");
+    CHECK(rows[1].at("status") == "completed");
+    CHECK(rows[1].at("baseline") == "run-0001");
+    CHECK(rows[1].at("fidelity") == "fast");
+    const double alone = summaryFc(dir / "out" / "runs" / "run-0001"),
+                 jet = summaryFc(dir / "out" / "runs" / "run-0002");
+    REQUIRE(alone > 0.0);
+    CHECK(std::stod(rows[1].at("decrease_rate_pct")) == Approx(100.0 * (alone - jet) / alone).epsilon(1e-12));
+    CHECK(std::stod(rows[1].at("Fc_mean_N")) == Approx(jet).epsilon(1e-12));
+
+    // --resume reruns nothing that completed: the summaries stay as they were.
+    const auto written = fs::last_write_time(dir / "out" / "runs" / "run-0002" / "summary.json");
+    fs::remove(dir / "out" / "runs" / "run-0001" / "summary.json"); // as if it had been stopped
+    REQUIRE(shell(sweep + " --resume") == 0);
+    CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0002" / "summary.json") == written);
+    CHECK(fs::exists(dir / "out" / "runs" / "run-0001" / "summary.json"));
+    CHECK(readCsv(dir / "out" / "results.csv").size() == 2);
+
+    // Jets without a pick-alone run of their scene get one added, shared by equal scenes.
+    writeFile(dir / "jets.toml",
+              kTiny + "[vary]\n\"jet.mode\" = [\"JCP\", \"JFP\"]\n\"jet.pressure_MPa\" = [25, 40]\n");
+    REQUIRE(shell(std::string(JETPICK_BINARY) + " sweep " + (dir / "jets.toml").string() + " --out " +
+                  (dir / "jets").string() + " --expand > /dev/null") == 0);
+    const auto index = readCsv(dir / "jets" / "index.csv");
+    REQUIRE(index.size() == 5);
+    CHECK(index[4].at("run") == "alone-0001");
+    CHECK(index[4].at("kind") == "baseline");
+    for (size_t k = 0; k < 4; ++k) CHECK(index[k].at("baseline") == "alone-0001");
+    CHECK(!fs::exists(dir / "jets" / "runs" / "run-0001" / "summary.json")); // --expand runs nothing
+}
+
+TEST_CASE("jetpick sweep --expand: GNU parallel runs the command lines, --resume collects", "[sweep][cli]") {
+    if (shell("parallel --version > /dev/null 2>&1") != 0)
+        FAIL("GNU parallel is missing (tools/setup.sh installs it)");
+    const fs::path dir = freshDir("parallel");
+    writeFile(dir / "s.toml", kTiny + "[vary]\n\"jet.pressure_MPa\" = [25, 40]\n"); // JCP by default
+    const std::string sweep = std::string(JETPICK_BINARY) + " sweep " + (dir / "s.toml").string() +
+                              " --out " + (dir / "out").string() + " --fidelity fast --quiet";
+    REQUIRE(shell(sweep + " --expand --jobs 2 > /dev/null") == 0);
+    REQUIRE(shell("cd " + (dir / "out").string() + " && parallel --will-cite -j 2 < commands.txt") == 0);
+    for (const char* run : {"run-0001", "run-0002", "alone-0001"})
+        REQUIRE(fs::exists(dir / "out" / "runs" / run / "summary.json"));
+    const auto before = fs::last_write_time(dir / "out" / "runs" / "run-0001" / "summary.json");
+    REQUIRE(shell(sweep + " --resume") == 0);
+    CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0001" / "summary.json") == before);
+    const auto rows = readCsv(dir / "out" / "results.csv");
+    REQUIRE(rows.size() == 3);
+    for (const auto& r : rows) CHECK(r.at("status") == "completed");
+    CHECK(rows[0].at("decrease_rate_pct") != "");
+    CHECK(rows[2].at("kind") == "baseline");
+}
+
+TEST_CASE("jetpick sweep: bad input stops with exit code 2 and writes nothing", "[sweep][cli]") {
+    const fs::path dir = freshDir("bad");
+    writeFile(dir / "bad.toml", "[vary]\n\"pick.depth_mm\" = [5, 200]\n");
+    const std::string out = (dir / "out").string();
+    CHECK(shell(std::string(JETPICK_BINARY) + " sweep " + (dir / "bad.toml").string() + " --out " + out +
+                " 2> /dev/null") == 2);
+    CHECK(!fs::exists(out));
+    writeFile(dir / "good.toml", "[vary]\n\"pick.depth_mm\" = [5]\n");
+    CHECK(shell(std::string(JETPICK_BINARY) + " sweep " + (dir / "good.toml").string() + " --out " + out +
+                " --jobs 0 2> /dev/null") == 2);
+    CHECK(shell(std::string(JETPICK_BINARY) + " sweep " + (dir / "good.toml").string() + " --out " + out +
+                " --fidelity sloppy 2> /dev/null") == 2);
+    CHECK(shell(std::string(JETPICK_BINARY) + " sweep " + (dir / "missing.toml").string() + " --out " + out +
+                " 2> /dev/null") == 2);
+    CHECK(!fs::exists(out));
+}
