@@ -125,7 +125,7 @@ void writeResults(const std::string& out, const SweepPlan& plan, const std::vect
                   const std::map<std::string, std::string>& failures) {
     std::ostringstream os;
     os << "run,kind,status";
-    for (const SweepAxis& a : plan.axes) os << "," << csvField(a.key);
+    for (const std::string& key : plan.keys) os << "," << csvField(key);
     os << ",mode,pressure_MPa,depth_mm,distance_mm,fidelity,Fc_mean_N,Fc_std_N,Fc_peak_N,Fc_max_N,"
           "Fn_mean_N,Fs_mean_N,chips,chip_spacing_mm,groove_area_mm2,groove_width_mm,groove_depth_mm,"
           "groove_volume_mm3,specific_energy_MJ_per_m3,jet_force_on_rock_N,wall_s,baseline,"
@@ -144,7 +144,7 @@ void writeResults(const std::string& out, const SweepPlan& plan, const std::vect
         std::string status = s.is_object() ? s.value("status", "unknown") : "missing";
         if (auto f = failures.find(r.name); f != failures.end()) status = f->second;
         os << r.name << "," << (r.baseline ? "baseline" : "run") << "," << csvField(status);
-        for (size_t a = 0; a < plan.axes.size(); ++a) os << "," << csvField(r.values[a]);
+        for (const std::string& v : r.values) os << "," << csvField(v);
         const json empty = json::object();
         const json& force = s.is_object() && s.contains("force") ? s["force"] : empty;
         const json& groove = s.is_object() && s.contains("groove") ? s["groove"] : empty;
@@ -216,8 +216,9 @@ int sweepCommand(const SweepOptions& opt) {
                 r.sceneText = sceneToToml(resolve(plan, r.sets, ""), false);
             } catch (const InputError& e) {
                 std::string values;
-                for (size_t a = 0; a < plan.axes.size(); ++a)
-                    values += (a ? ", " : "") + plan.axes[a].key + " = " + r.values[a];
+                for (size_t a = 0; a < plan.keys.size(); ++a)
+                    if (!r.values[a].empty())
+                        values += (values.empty() ? "" : ", ") + plan.keys[a] + " = " + r.values[a];
                 throw InputError(opt.file, 0, e.key, r.name + " (" + values + "): " + e.reason);
             }
             keys.push_back(aloneKey(scene));
@@ -237,7 +238,11 @@ int sweepCommand(const SweepOptions& opt) {
                 b.baseline = true;
                 b.sets = runs[k].sets;
                 b.sets.push_back("jet.mode=none");
-                b.values.assign(plan.axes.size(), "");
+                // The run's values but its jet's: what the baseline shares with the runs it serves.
+                b.values = runs[k].values;
+                for (size_t a = 0; a < plan.keys.size(); ++a)
+                    if (plan.keys[a].rfind("jet.", 0) == 0 || plan.keys[a].rfind("water.", 0) == 0)
+                        b.values[a].clear();
                 b.sceneText = sceneToToml(resolve(plan, b.sets, ""), false);
                 it = alone.emplace(keys[k], int(runs.size())).first;
                 runs.push_back(std::move(b));
@@ -265,7 +270,7 @@ int sweepCommand(const SweepOptions& opt) {
         makeDirectory(out + "/runs");
         std::ostringstream index, commands;
         index << "run,kind";
-        for (const SweepAxis& a : plan.axes) index << "," << csvField(a.key);
+        for (const std::string& key : plan.keys) index << "," << csvField(key);
         index << ",baseline,scene,out\n";
         for (const SweepRun& r : runs) {
             writeTextAtomic(out + "/scenes/" + r.name + ".toml",

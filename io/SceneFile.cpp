@@ -156,7 +156,7 @@ void rejectNonAscii(const std::string& text, const std::string& name) {
         if (c >= 0x80 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t')) {
             std::ostringstream os;
             os << "byte 0x" << std::hex << int(c) << " at offset " << std::dec << i
-               << " is not printable ASCII; scene files must be plain ASCII";
+               << " is not printable ASCII; scene and sweep files must be plain ASCII";
             throw InputError(name, line, "", os.str());
         }
     }

@@ -100,7 +100,7 @@ SweepPlan parseSweepText(const std::string& text, const std::string& name, const
             if (!s || (s->get() != "product" && s->get() != "list"))
                 throw InputError(name, line, key, "expected \"product\" or \"list\"");
             plan.product = s->get() == "product";
-        } else if (key == "set" || key == "vary") {
+        } else if (key == "set") {
             auto t = node.as_table();
             if (!t) throw InputError(name, line, key, "expected a table of scene keys");
             for (const auto& [sk, sv] : *t) {
@@ -108,34 +108,56 @@ SweepPlan parseSweepText(const std::string& text, const std::string& name, const
                 if (!findParam(sceneKey))
                     throw InputError(name, lineOf(sv), sceneKey,
                                      "unknown scene key; run 'jetpick scene --print-defaults' for the keys");
-                if (key == "set") {
-                    const std::string v = valueText(sv, name, sceneKey);
-                    checkAssignment(sceneKey, v, name, lineOf(sv));
-                    plan.fixed.push_back(sceneKey + "=" + v);
-                } else {
-                    plan.axes.push_back({sceneKey, axisValues(sceneKey, sv, name), lineOf(sv)});
+                const std::string v = valueText(sv, name, sceneKey);
+                checkAssignment(sceneKey, v, name, lineOf(sv));
+                plan.fixed.push_back(sceneKey + "=" + v);
+            }
+        } else if (key == "vary") {
+            std::vector<const toml::table*> groups;
+            if (auto t = node.as_table()) {
+                groups.push_back(t);
+            } else if (auto a = node.as_array(); a && a->is_array_of_tables()) {
+                for (const toml::node& g : *a) groups.push_back(g.as_table());
+            } else {
+                throw InputError(name, line, key, "expected [vary] or [[vary]] tables of scene keys");
+            }
+            for (const toml::table* t : groups) {
+                std::vector<SweepAxis> axes;
+                for (const auto& [sk, sv] : *t) {
+                    const std::string sceneKey(sk.str());
+                    if (!findParam(sceneKey))
+                        throw InputError(
+                            name, lineOf(sv), sceneKey,
+                            "unknown scene key; run 'jetpick scene --print-defaults' for the keys");
+                    axes.push_back({sceneKey, axisValues(sceneKey, sv, name), lineOf(sv)});
                 }
+                // toml++ keeps a table's keys sorted: put the axes back in the file's order.
+                std::stable_sort(axes.begin(), axes.end(),
+                                 [](const SweepAxis& x, const SweepAxis& y) { return x.line < y.line; });
+                if (axes.empty()) throw InputError(name, lineOf(*t), "vary", "a [vary] table with no keys");
+                plan.groups.push_back(std::move(axes));
             }
         } else {
             throw InputError(name, line, key, "unknown key of a sweep file (scene, combine, [set], [vary])");
         }
     }
-    // toml++ keeps a table's keys sorted: put the axes back in the file's order.
-    std::stable_sort(plan.axes.begin(), plan.axes.end(),
-                     [](const SweepAxis& x, const SweepAxis& y) { return x.line < y.line; });
-    if (plan.axes.empty()) throw InputError(name, 0, "vary", "a sweep needs at least one key in [vary]");
-    double runs = plan.product ? 1.0 : double(plan.axes.front().values.size());
-    if (plan.product)
-        for (const SweepAxis& a : plan.axes) runs *= double(a.values.size());
-    if (runs > 100000) throw InputError(name, 0, "vary", "more than 100000 runs");
-    if (!plan.product)
-        for (const SweepAxis& a : plan.axes)
-            if (a.values.size() != plan.axes.front().values.size())
-                throw InputError(name, 0, a.key,
+    if (plan.groups.empty()) throw InputError(name, 0, "vary", "a sweep needs at least one key in [vary]");
+    double runs = 0;
+    for (const std::vector<SweepAxis>& axes : plan.groups) {
+        double n = plan.product ? 1.0 : double(axes.front().values.size());
+        for (const SweepAxis& a : axes) {
+            if (plan.product) n *= double(a.values.size());
+            if (!plan.product && a.values.size() != axes.front().values.size())
+                throw InputError(name, a.line, a.key,
                                  "combine = \"list\" needs the same number of values for every key (" +
-                                     plan.axes.front().key + " has " +
-                                     std::to_string(plan.axes.front().values.size()) + ", this one " +
-                                     std::to_string(a.values.size()) + ")");
+                                     axes.front().key + " has " + std::to_string(axes.front().values.size()) +
+                                     ", this one " + std::to_string(a.values.size()) + ")");
+            if (std::find(plan.keys.begin(), plan.keys.end(), a.key) == plan.keys.end())
+                plan.keys.push_back(a.key);
+        }
+        runs += n;
+    }
+    if (runs > 100000) throw InputError(name, 0, "vary", "more than 100000 runs");
     return plan;
 }
 
@@ -150,24 +172,32 @@ SweepPlan readSweepFile(const std::string& path) {
 
 std::vector<SweepPoint> sweepPoints(const SweepPlan& plan) {
     std::vector<SweepPoint> points;
-    const size_t na = plan.axes.size();
-    size_t total = plan.product ? 1 : plan.axes.front().values.size();
-    if (plan.product)
-        for (const SweepAxis& a : plan.axes) total *= a.values.size();
-    for (size_t r = 0; r < total; ++r) {
-        SweepPoint p;
-        p.overrides = plan.fixed;
-        p.values.resize(na);
-        // Mixed radix, the last axis fastest.
-        size_t rest = r;
-        for (size_t a = na; a-- > 0;) {
-            const size_t n = plan.axes[a].values.size();
-            const size_t k = plan.product ? rest % n : r;
-            if (plan.product) rest /= n;
-            p.values[a] = plan.axes[a].values[k];
+    for (const std::vector<SweepAxis>& axes : plan.groups) {
+        const size_t na = axes.size();
+        size_t total = plan.product ? 1 : axes.front().values.size();
+        if (plan.product)
+            for (const SweepAxis& a : axes) total *= a.values.size();
+        for (size_t r = 0; r < total; ++r) {
+            SweepPoint p;
+            p.overrides = plan.fixed;
+            p.values.assign(plan.keys.size(), "");
+            std::vector<size_t> pick(na);
+            // Mixed radix, the last axis fastest.
+            size_t rest = r;
+            for (size_t a = na; a-- > 0;) {
+                const size_t n = axes[a].values.size();
+                pick[a] = plan.product ? rest % n : r;
+                if (plan.product) rest /= n;
+            }
+            for (size_t a = 0; a < na; ++a) {
+                const std::string& v = axes[a].values[pick[a]];
+                const size_t column =
+                    size_t(std::find(plan.keys.begin(), plan.keys.end(), axes[a].key) - plan.keys.begin());
+                p.values[column] = v;
+                p.overrides.push_back(axes[a].key + "=" + v);
+            }
+            points.push_back(std::move(p));
         }
-        for (size_t a = 0; a < na; ++a) p.overrides.push_back(plan.axes[a].key + "=" + p.values[a]);
-        points.push_back(std::move(p));
     }
     return points;
 }

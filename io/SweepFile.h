@@ -10,6 +10,9 @@
 //   "jet.pressure_MPa" = [25, 40, 50, 60]
 //   "pick.depth_mm" = { from = 5, to = 20, step = 5 }
 //
+// Several `[[vary]]` tables instead of one `[vary]` are groups: the sweep is the runs of each
+// group in turn (a union of products, e.g. the distance only for the modes that use it).
+//
 // Each key and value is checked against the scene's parameter table as it is read, so a bad entry
 // is an InputError naming the sweep file, the line and the key, before any run starts.
 
@@ -26,17 +29,18 @@ struct SweepAxis {
 };
 
 struct SweepPlan {
-    std::string path;               ///< the sweep file
-    std::string baseScene;          ///< path of the base scene (resolved against the file), or ""
-    bool product = true;            ///< false: "list"
-    std::vector<std::string> fixed; ///< key=value overrides every run takes first
-    std::vector<SweepAxis> axes;    ///< in file order
+    std::string path;                           ///< the sweep file
+    std::string baseScene;                      ///< path of the base scene (resolved against the file), or ""
+    bool product = true;                        ///< false: "list"
+    std::vector<std::string> fixed;             ///< key=value overrides every run takes first
+    std::vector<std::vector<SweepAxis>> groups; ///< each group's axes, in file order
+    std::vector<std::string> keys;              ///< every swept key, in order of first appearance
 };
 
 /// One run of a sweep: its overrides (the fixed ones, then its swept values) and the swept values.
 struct SweepPoint {
     std::vector<std::string> overrides;
-    std::vector<std::string> values; ///< one per axis
+    std::vector<std::string> values; ///< one per entry of SweepPlan::keys, "" where its group has none
 };
 
 /// Reads a sweep file. Throws InputError.
@@ -44,7 +48,8 @@ SweepPlan readSweepFile(const std::string& path);
 /// Parses a sweep from text; `name` is used in messages and `dir` resolves the base scene's path.
 SweepPlan parseSweepText(const std::string& text, const std::string& name, const std::string& dir);
 
-/// The runs of a plan, the first axis varying slowest (product) or entry by entry (list).
+/// The runs of a plan, group by group; in a group the first axis varies slowest (product), or the
+/// axes go entry by entry (list).
 std::vector<SweepPoint> sweepPoints(const SweepPlan& plan);
 
 } // namespace jetpick

@@ -73,9 +73,10 @@ TEST_CASE("a sweep is the product of its keys, the first varying slowest", "[swe
                                           "[vary]\n\"jet.mode\" = [\"none\", \"JCP\"]\n"
                                           "\"jet.pressure_MPa\" = { from = 25, to = 60, step = 17.5 }\n",
                                           "s.toml", "");
-    REQUIRE(plan.axes.size() == 2);
-    CHECK(plan.axes[0].key == "jet.mode");
-    CHECK(plan.axes[1].values == std::vector<std::string>{"25", "42.5", "60"});
+    REQUIRE(plan.groups.size() == 1);
+    REQUIRE(plan.groups[0].size() == 2);
+    CHECK(plan.keys == std::vector<std::string>{"jet.mode", "jet.pressure_MPa"});
+    CHECK(plan.groups[0][1].values == std::vector<std::string>{"25", "42.5", "60"});
     const auto points = sweepPoints(plan);
     REQUIRE(points.size() == 6);
     CHECK(points[0].overrides ==
@@ -91,6 +92,18 @@ TEST_CASE("a sweep is the product of its keys, the first varying slowest", "[swe
     CHECK(s.jet.pressure == Approx(42.5e6));
     CHECK(s.pick.travel == Approx(40e-3));
 
+    // Groups: the runs of each in turn, the keys a group lacks left blank.
+    const SweepPlan groups =
+        parseSweepText("[[vary]]\n\"jet.mode\" = [\"JCP\", \"JRP\"]\n"
+                       "[[vary]]\n\"jet.mode\" = [\"JSP\"]\n\"jet.distance_mm\" = [2, 5, 10]\n",
+                       "g.toml", "");
+    CHECK(groups.keys == std::vector<std::string>{"jet.mode", "jet.distance_mm"});
+    const auto union_ = sweepPoints(groups);
+    REQUIRE(union_.size() == 5);
+    CHECK(union_[1].values == std::vector<std::string>{"JRP", ""});
+    CHECK(union_[1].overrides == std::vector<std::string>{"jet.mode=JRP"});
+    CHECK(union_[4].values == std::vector<std::string>{"JSP", "10"});
+
     // A list takes entry k of every key.
     const SweepPlan list = parseSweepText("combine = \"list\"\n[vary]\n\"pick.depth_mm\" = [5, 10]\n"
                                           "\"jet.mode\" = [\"JFP\", \"JSP\"]\n",
@@ -98,6 +111,15 @@ TEST_CASE("a sweep is the product of its keys, the first varying slowest", "[swe
     const auto pairs = sweepPoints(list);
     REQUIRE(pairs.size() == 2);
     CHECK(pairs[1].values == std::vector<std::string>{"10", "JSP"});
+}
+
+TEST_CASE("validation/paper_table2.toml is the study's parameter set", "[sweep]") {
+    const SweepPlan plan = readSweepFile(std::string(JETPICK_SOURCE_DIR) + "/validation/paper_table2.toml");
+    const auto points = sweepPoints(plan);
+    CHECK(points.size() == 2 * 4 * 4 + 2 * 4 * 4 * 4);
+    std::map<std::string, int> modes;
+    for (const auto& p : points) ++modes[p.values[0]];
+    CHECK(modes == std::map<std::string, int>{{"JCP", 16}, {"JRP", 16}, {"JFP", 64}, {"JSP", 64}});
 }
 
 TEST_CASE("a bad sweep file names the file, the line and the key", "[sweep]") {
@@ -117,7 +139,7 @@ TEST_CASE("a bad sweep file names the file, the line and the key", "[sweep]") {
     fails("[vary]\n\"jet.mode\" = [\"JXP\"]\n", 2, "jet.mode");         // not a mode
     fails("[vary]\n\"pick.depth_mm\" = { from = 5, to = 2, step = 1 }\n", 2, "pick.depth_mm");
     fails("[set]\n\"pick.travel_mm\" = \"long\"\n[vary]\n\"jet.mode\" = [\"JCP\"]\n", 2, "pick.travel_mm");
-    fails("combine = \"list\"\n[vary]\n\"pick.depth_mm\" = [5, 10]\n\"jet.mode\" = [\"JFP\"]\n", 0,
+    fails("combine = \"list\"\n[vary]\n\"pick.depth_mm\" = [5, 10]\n\"jet.mode\" = [\"JFP\"]\n", 4,
           "jet.mode");
     fails("repeat = 3\n[vary]\n\"jet.mode\" = [\"JCP\"]\n", 1, "repeat");
     fails("[set]\n\"pick.travel_mm\" = 4\n", 0, "vary");
