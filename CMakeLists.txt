@@ -30,6 +30,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Catch2 2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
 add_library(jetpick_warnings INTERFACE)
 target_compile_options(jetpick_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

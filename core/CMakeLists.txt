@@ -1,6 +1,7 @@
 # Physics library: no main, no argv, no files, no printing.
 add_library(jetpick_core
   analysis/CutAnalysis.cpp
+  analysis/Spectrum.cpp
   coupling/JetCut.cpp
   coupling/JetLayout.cpp
   coupling/PickWall.cpp
@@ -27,3 +28,5 @@ target_include_directories(jetpick_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jetpick_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE jetpick_warnings)
 # OpenVDB stays private: only rock/VoxelIndex.cpp includes it.
 target_link_libraries(jetpick_core PRIVATE OpenVDB::openvdb)
+# FFTW likewise: only analysis/Spectrum.cpp.
+target_link_libraries(jetpick_core PRIVATE PkgConfig::FFTW3)

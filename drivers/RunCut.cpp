@@ -3,6 +3,7 @@
 #include "Output.h"
 #include "Progress.h"
 #include "RunCommon.h"
+#include "SpectrumOut.h"
 #include "analysis/CutAnalysis.h"
 #include "sim/Cut.h"
 
@@ -139,6 +140,25 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             os << fmt::format("{:.4f},{:.4f}\n", groove.y[i] * 1e3, groove.z[i] * 1e3);
         writeTextAtomic(out + "/groove_profile.csv", os.str());
     }
+    // The spectrum of the steady part (a cut too short for one has none).
+    json spectrum = {{"dominant_freq_per_mm", nullptr}, {"dominant_freq_Hz", nullptr}};
+    {
+        std::vector<double> travel, fc, fn, fsl;
+        for (const ForceSample& f : history) {
+            if (!travel.empty() && f.travel <= travel.back()) continue;
+            travel.push_back(f.travel);
+            fc.push_back(f.fc);
+            fn.push_back(f.fn);
+            fsl.push_back(f.fs);
+        }
+        try {
+            const ForceSpectrum sp = welchSpectrum(travel, {&fc, &fn, &fsl}, fs.steadyFrom, fs.steadyTo);
+            writeTextAtomic(out + "/spectrum.csv", spectrumCsv(sp, scene.pick.speed));
+            spectrum = spectrumJson(sp, scene.pick.speed, d, fs.steadyFrom, fs.steadyTo);
+        } catch (const std::invalid_argument& e) {
+            spectrum["note"] = e.what();
+        }
+    }
     const TriangleMesh mesh = grooveMesh(removed, h);
     writePly(out + "/groove.ply", mesh);
     writeStl(out + "/groove.stl", mesh);
@@ -180,6 +200,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
           {"slices", groove.slices}}},
         {"specific_energy_MJ_per_m3", specificEnergy * 1e-6},
         {"stress", {{"max_compressive_MPa", maxCompressive * 1e-6}, {"max_tensile_MPa", maxTensile * 1e-6}}},
+        {"spectrum", spectrum},
         {"pick",
          {{"speed_m_per_s", cut.speed()},
           {"speed_up", scene.pick.speedUp},

@@ -128,7 +128,8 @@ void writeResults(const std::string& out, const SweepPlan& plan, const std::vect
     for (const std::string& key : plan.keys) os << "," << csvField(key);
     os << ",mode,pressure_MPa,depth_mm,distance_mm,fidelity,Fc_mean_N,Fc_std_N,Fc_peak_N,Fc_max_N,"
           "Fn_mean_N,Fs_mean_N,chips,chip_spacing_mm,groove_area_mm2,groove_width_mm,groove_depth_mm,"
-          "groove_volume_mm3,specific_energy_MJ_per_m3,jet_force_on_rock_N,wall_s,baseline,"
+          "groove_volume_mm3,specific_energy_MJ_per_m3,dominant_freq_per_mm,dominant_freq_Hz,"
+          "chip_band_power_fraction,jet_force_on_rock_N,wall_s,baseline,"
           "decrease_rate_pct\n";
     std::vector<json> summaries;
     for (const SweepRun& r : runs)
@@ -150,6 +151,7 @@ void writeResults(const std::string& out, const SweepPlan& plan, const std::vect
         const json& groove = s.is_object() && s.contains("groove") ? s["groove"] : empty;
         const json& jet = s.is_object() && s.contains("jet") ? s["jet"] : empty;
         const json& timing = s.is_object() && s.contains("timing") ? s["timing"] : empty;
+        const json& spectrum = s.is_object() && s.contains("spectrum") ? s["spectrum"] : empty;
         os << "," << (s.is_object() ? csvField(s.value("mode", "")) : "") << "," << number(s, "pressure_MPa")
            << "," << number(s, "depth_mm") << "," << number(s, "distance_mm") << ","
            << (s.is_object() ? csvField(s.value("fidelity", "")) : "") << ","
@@ -159,8 +161,9 @@ void writeResults(const std::string& out, const SweepPlan& plan, const std::vect
            << number(force, "chips") << "," << number(force, "chip_spacing_mm") << ","
            << number(groove, "area_mm2") << "," << number(groove, "width_mm") << ","
            << number(groove, "depth_mm") << "," << number(groove, "volume_mm3") << ","
-           << number(s, "specific_energy_MJ_per_m3") << "," << number(jet, "force_on_rock_mean_N") << ","
-           << number(timing, "wall_s") << ",";
+           << number(s, "specific_energy_MJ_per_m3") << "," << number(spectrum, "dominant_freq_per_mm") << ","
+           << number(spectrum, "dominant_freq_Hz") << "," << number(spectrum, "chip_band_power_fraction")
+           << "," << number(jet, "force_on_rock_mean_N") << "," << number(timing, "wall_s") << ",";
         if (r.baselineOf >= 0) {
             os << runs[size_t(r.baselineOf)].name << ",";
             const double alone = meanFc(size_t(r.baselineOf)), with = meanFc(k);

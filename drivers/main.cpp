@@ -8,6 +8,7 @@
 //   jetpick verify ucs wave --json
 //   jetpick bench --json
 //   jetpick sweep study.toml --out runs/study --fidelity fast --jobs 2
+//   jetpick spectrum runs/cut/force.csv --depth-mm 10
 //   jetpick scene --print-defaults
 //
 // Exit codes: 0 success, 1 failed verification, 2 bad input, 3 numerical failure, 4 I/O error.
@@ -16,6 +17,7 @@
 #include "Progress.h"
 #include "RunCommon.h"
 #include "SceneFile.h"
+#include "SpectrumOut.h"
 #include "Sweep.h"
 #include "coupling/JetLayout.h"
 #include "jetpick_version.h"
@@ -29,11 +31,14 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <fmt/core.h>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -451,6 +456,117 @@ int benchCommand(bool asJson, int threads, int size, int steps) {
     return kOk;
 }
 
+// ---------------------------------------------------------------------------------------------
+// jetpick spectrum
+
+struct SpectrumOptions {
+    std::string file, out;
+    double from = NAN, to = NAN, segment = 0, overlap = 0.5, speed = 2.0, depth = 0;
+};
+
+/// The travel and the three forces of a force.csv (or any CSV with travel_mm, Fc_N, Fn_N, Fs_N).
+/// Throws InputError naming the file, the line and the column.
+void readForceCsv(const std::string& path, std::vector<double>& travel,
+                  std::array<std::vector<double>, 3>& force) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, 0, "", "cannot open the force history");
+    std::string line;
+    if (!std::getline(in, line)) throw InputError(path, 1, "", "empty file");
+    rejectNonAscii(line, path);
+    std::vector<std::string> header;
+    {
+        std::stringstream ss(line);
+        std::string name;
+        while (std::getline(ss, name, ',')) header.push_back(name);
+    }
+    const char* wanted[4] = {"travel_mm", "Fc_N", "Fn_N", "Fs_N"};
+    size_t column[4];
+    for (int c = 0; c < 4; ++c) {
+        const auto it = std::find(header.begin(), header.end(), wanted[c]);
+        if (it == header.end()) throw InputError(path, 1, wanted[c], "missing column");
+        column[c] = size_t(it - header.begin());
+    }
+    int lineNo = 1;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        if (line.empty()) continue;
+        rejectNonAscii(line, path);
+        std::vector<std::string> fields;
+        std::stringstream ss(line);
+        std::string f;
+        while (std::getline(ss, f, ',')) fields.push_back(f);
+        double v[4];
+        for (int c = 0; c < 4; ++c) {
+            if (column[c] >= fields.size()) throw InputError(path, lineNo, wanted[c], "missing value");
+            char* end = nullptr;
+            v[c] = std::strtod(fields[column[c]].c_str(), &end);
+            if (end == fields[column[c]].c_str() || *end != '\0' || !std::isfinite(v[c]))
+                throw InputError(path, lineNo, wanted[c], "'" + fields[column[c]] + "' is not a number");
+        }
+        if (!travel.empty() && v[0] * 1e-3 <= travel.back())
+            throw InputError(path, lineNo, "travel_mm", "travel must increase from row to row");
+        travel.push_back(v[0] * 1e-3);
+        for (int c = 0; c < 3; ++c) force[size_t(c)].push_back(v[c + 1]);
+    }
+}
+
+int spectrumCommand(const SpectrumOptions& opt) {
+    std::vector<double> travel;
+    std::array<std::vector<double>, 3> force;
+    try {
+        readForceCsv(opt.file, travel, force);
+    } catch (const InputError& e) {
+        std::cerr << "jetpick: " << e.what() << "\n";
+        return kBadInput;
+    }
+    if (travel.size() < 16) {
+        std::cerr << "jetpick: " << opt.file << ": " << travel.size() << " samples, at least 16 needed\n";
+        return kBadInput;
+    }
+    const double from = std::isnan(opt.from) ? travel.front() : opt.from * 1e-3;
+    const double to = std::isnan(opt.to) ? travel.back() : opt.to * 1e-3;
+    if (!(opt.overlap >= 0 && opt.overlap < 1) || !(opt.speed > 0) || opt.segment < 0 || opt.depth < 0) {
+        std::cerr << "jetpick: spectrum: need 0 <= --overlap < 1, --speed-m-per-min > 0, --segment-mm and "
+                     "--depth-mm >= 0\n";
+        return kBadInput;
+    }
+    const double speed = opt.speed / 60.0; // m/s
+    ForceSpectrum sp;
+    try {
+        WelchSettings ws;
+        ws.overlap = opt.overlap;
+        if (opt.segment > 0) {
+            // The uniform spacing the samples get, then the segment in samples.
+            const auto n = size_t(
+                std::count_if(travel.begin(), travel.end(), [&](double x) { return x >= from && x <= to; }));
+            ws.samples = std::min<size_t>(n, size_t(1) << 15);
+            const double spacing = (to - from) / double(std::max<size_t>(ws.samples, 2) - 1);
+            ws.segment = size_t(std::lround(opt.segment * 1e-3 / spacing));
+        }
+        sp = welchSpectrum(travel, {&force[0], &force[1], &force[2]}, from, to, ws);
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "jetpick: " << opt.file << ": " << e.what() << "\n";
+        return kBadInput;
+    }
+    const std::string out = opt.out.empty() ? fs::path(opt.file).parent_path().string() : opt.out;
+    try {
+        if (!out.empty()) makeDirectory(out);
+        const std::string dir = out.empty() ? "" : out + "/";
+        writeTextAtomic(dir + "spectrum.csv", spectrumCsv(sp, speed));
+        writeTextAtomic(dir + "spectrum.json",
+                        spectrumJson(sp, speed, opt.depth * 1e-3, from, to).dump(2) + "\n");
+        std::cout << fmt::format(
+            "{}: dominant {:.4g} per mm ({:.3g} Hz at {} m/min), {} segments of {:.4g} mm -> "
+            "{}spectrum.csv\n",
+            opt.file, sp.dominant[0] * 1e-3, sp.dominant[0] * speed, opt.speed, sp.segments,
+            double(sp.segment) * sp.spacing * 1e3, dir);
+    } catch (const std::exception& e) {
+        std::cerr << "jetpick: " << e.what() << "\n";
+        return kIo;
+    }
+    return kOk;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -501,6 +617,17 @@ int main(int argc, char** argv) {
                        "write index.csv, the scenes, commands.txt (GNU parallel) and slurm.sh, run nothing");
     sweepCmd->add_flag("--quiet", sweep.quiet, "no progress output");
 
+    SpectrumOptions spec;
+    auto* spectrumCmd = app.add_subcommand("spectrum", "Welch power spectral density of a force history");
+    spectrumCmd->add_option("file", spec.file, "force.csv (columns travel_mm, Fc_N, Fn_N, Fs_N)")->required();
+    spectrumCmd->add_option("--out", spec.out, "output folder (default: the file's folder)");
+    spectrumCmd->add_option("--from-mm", spec.from, "start of the travel range (default: the first sample)");
+    spectrumCmd->add_option("--to-mm", spec.to, "end of the travel range (default: the last sample)");
+    spectrumCmd->add_option("--segment-mm", spec.segment, "segment length (default: a quarter of the range)");
+    spectrumCmd->add_option("--overlap", spec.overlap, "overlap of successive segments (default 0.5)");
+    spectrumCmd->add_option("--speed-m-per-min", spec.speed, "physical traverse speed for Hz (default 2)");
+    spectrumCmd->add_option("--depth-mm", spec.depth, "cutting depth d: power in the chip band 1/(3d)..1/d");
+
     bool printDefaults = false;
     std::string checkFile;
     auto* sceneCmd = app.add_subcommand("scene", "scene keys and checks");
@@ -528,6 +655,7 @@ int main(int argc, char** argv) {
             return verifyCommand(verifyNames, verifyList, verifyJson, verifyOverrides, verifyThreads);
         if (benchCmd->parsed()) return benchCommand(benchJson, benchThreads, benchSize, benchSteps);
         if (sweepCmd->parsed()) return sweepCommand(sweep);
+        if (spectrumCmd->parsed()) return spectrumCommand(spec);
         if (sceneCmd->parsed()) {
             if (printLayouts) {
                 SceneDesc scene;

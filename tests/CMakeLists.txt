@@ -12,6 +12,7 @@ add_executable(jetpick_tests
   test_pick.cpp
   test_scene.cpp
   test_solver.cpp
+  test_spectrum.cpp
   test_sph.cpp
   test_sweep.cpp
   test_verify.cpp

@@ -174,8 +174,9 @@ TEST_CASE("a cut's run folder: force history, groove files and the summary's cut
                             "--set output.vtk_snapshots=1" +
                             " --out " + out.string();
     REQUIRE(shell(cmd) == 0);
-    for (const char* f : {"summary.json", "manifest.json", "scene.resolved.toml", "force.csv",
-                          "groove_profile.csv", "groove.ply", "groove.stl", "rock.vdb", "rock.pvd"})
+    for (const char* f :
+         {"summary.json", "manifest.json", "scene.resolved.toml", "force.csv", "groove_profile.csv",
+          "groove.ply", "groove.stl", "rock.vdb", "rock.pvd", "spectrum.csv"})
         CHECK(fs::exists(out / f));
     std::ifstream force(out / "force.csv");
     std::string header;
@@ -199,6 +200,10 @@ TEST_CASE("a cut's run folder: force history, groove files and the summary's cut
     CHECK(s["pick"].contains("kinetic_to_internal"));
     CHECK(s["stress"]["max_compressive_MPa"].get<double>() < 0);
     CHECK(s["energy"]["balance_error_rel"].get<double>() < 0.05);
+    // The spectrum of the steady part: its dominant frequency in 1/mm and in Hz at 2 m/min.
+    CHECK(s["spectrum"]["dominant_freq_per_mm"].get<double>() > 0);
+    CHECK(s["spectrum"]["dominant_freq_Hz"].get<double>() ==
+          Approx(s["spectrum"]["dominant_freq_per_mm"].get<double>() * 2000.0 / 60.0));
     // The groove mesh reads back with meshio and encloses the removed volume, less the cut corners.
     CHECK(shell("/usr/bin/python3 -c \"import meshio,sys; m=meshio.read(sys.argv[1]); "
                 "assert sum(len(c.data) for c in m.cells) > 0\" " +

@@ -162,6 +162,7 @@ TEST_CASE("jetpick sweep: runs, pick-alone baselines, decrease rates, --resume",
     REQUIRE(alone > 0.0);
     CHECK(std::stod(rows[1].at("decrease_rate_pct")) == Approx(100.0 * (alone - jet) / alone).epsilon(1e-12));
     CHECK(std::stod(rows[1].at("Fc_mean_N")) == Approx(jet).epsilon(1e-12));
+    CHECK(!rows[1].at("dominant_freq_per_mm").empty()); // the run's spectrum reaches the table
 
     // --resume reruns nothing that completed: the summaries stay as they were.
     const auto written = fs::last_write_time(dir / "out" / "runs" / "run-0002" / "summary.json");
