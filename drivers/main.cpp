@@ -9,10 +9,12 @@
 //   jetpick bench --json
 //   jetpick sweep study.toml --out runs/study --fidelity fast --jobs 2
 //   jetpick spectrum runs/cut/force.csv --depth-mm 10
+//   jetpick groove runs/jsp2 runs/jsp15 --out runs/grooves
 //   jetpick scene --print-defaults
 //
 // Exit codes: 0 success, 1 failed verification, 2 bad input, 3 numerical failure, 4 I/O error.
 
+#include "Groove.h"
 #include "Output.h"
 #include "Progress.h"
 #include "RunCommon.h"
@@ -617,6 +619,12 @@ int main(int argc, char** argv) {
                        "write index.csv, the scenes, commands.txt (GNU parallel) and slurm.sh, run nothing");
     sweepCmd->add_flag("--quiet", sweep.quiet, "no progress output");
 
+    std::vector<std::string> grooveRuns;
+    std::string grooveOut;
+    auto* grooveCmd = app.add_subcommand("groove", "overlay the mean groove cross-sections of cut runs");
+    grooveCmd->add_option("runs", grooveRuns, "run folders")->required();
+    grooveCmd->add_option("--out", grooveOut, "output folder (default: the current one)");
+
     SpectrumOptions spec;
     auto* spectrumCmd = app.add_subcommand("spectrum", "Welch power spectral density of a force history");
     spectrumCmd->add_option("file", spec.file, "force.csv (columns travel_mm, Fc_N, Fn_N, Fs_N)")->required();
@@ -656,6 +664,7 @@ int main(int argc, char** argv) {
         if (benchCmd->parsed()) return benchCommand(benchJson, benchThreads, benchSize, benchSteps);
         if (sweepCmd->parsed()) return sweepCommand(sweep);
         if (spectrumCmd->parsed()) return spectrumCommand(spec);
+        if (grooveCmd->parsed()) return grooveCommand(grooveRuns, grooveOut);
         if (sceneCmd->parsed()) {
             if (printLayouts) {
                 SceneDesc scene;

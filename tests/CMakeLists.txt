@@ -5,6 +5,7 @@ add_executable(jetpick_tests
   test_coupling.cpp
   test_cut.cpp
   test_groove.cpp
+  test_groove_cli.cpp
   test_hex.cpp
   test_layout.cpp
   test_io.cpp
@@ -19,8 +20,12 @@ add_executable(jetpick_tests
 )
 target_link_libraries(jetpick_tests PRIVATE jetpick_core jetpick_io jetpick_warnings Catch2::Catch2
                       nlohmann_json::nlohmann_json fmt::fmt)
+# The groove overlay's profile logic is tested directly from the driver's source.
+target_include_directories(jetpick_tests PRIVATE ${CMAKE_SOURCE_DIR}/drivers)
+target_sources(jetpick_tests PRIVATE ${CMAKE_SOURCE_DIR}/drivers/Groove.cpp)
 target_compile_definitions(jetpick_tests PRIVATE JETPICK_BINARY="$<TARGET_FILE:jetpick>"
-                                                 JETPICK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+                                                 JETPICK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                 JETPICK_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 add_dependencies(jetpick_tests jetpick)
 # [slow] cases stay out of the default run: `ctest -L slow` or `jetpick_tests [slow]` runs them.
 catch_discover_tests(jetpick_tests TEST_SPEC "~[slow]")
