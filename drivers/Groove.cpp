@@ -1,6 +1,7 @@
 #include "Groove.h"
 
 #include "Output.h"
+#include "Plots.h"
 #include "RunCommon.h"
 
 #include <cmath>
@@ -103,18 +104,10 @@ int grooveCommand(const std::vector<std::string>& dirs, const std::string& outDi
         return kIo;
     }
     std::cout << table.str();
-    // The picture, when matplotlib is there.
-    const std::string tool = std::string(JETPICK_TOOLS_DIR) + "/plot_grooves.py";
-    if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0) {
-        std::cout << "no picture: python3 with matplotlib is not installed (tools/setup.sh installs it)\n";
-    } else if (std::system(("/usr/bin/python3 '" + tool + "' '" + out + "/groove_profiles.csv' '" + out +
-                            "/grooves.csv' '" + out + "/grooves.png'")
-                               .c_str()) != 0) {
-        std::cerr << "jetpick: " << tool << " failed; the CSV files are written\n";
+    if (!drawPictures("plot_grooves.py",
+                      {out + "/groove_profiles.csv", out + "/grooves.csv", out + "/grooves.png"}))
         return kIo;
-    } else {
-        std::cout << "picture: " << out << "/grooves.png\n";
-    }
+    if (fs::exists(out + "/grooves.png")) std::cout << "picture: " << out << "/grooves.png\n";
     return kOk;
 }
 

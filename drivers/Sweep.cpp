@@ -1,6 +1,7 @@
 #include "Sweep.h"
 
 #include "Output.h"
+#include "Plots.h"
 #include "RunCommon.h"
 #include "SceneFile.h"
 #include "SweepFile.h"
@@ -377,6 +378,7 @@ int sweepCommand(const SweepOptions& opt) {
         return kNumerical;
     }
     if (!opt.quiet) std::cout << "results: " << out << "/results.csv\n";
+    if (opt.plots && !drawPictures("plot_sweep.py", {out})) return kIo;
     return kOk;
 }
 

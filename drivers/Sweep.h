@@ -23,6 +23,7 @@ struct SweepOptions {
     bool resume = false;  ///< skip runs whose summary says completed
     bool expand = false;  ///< write the run list only
     bool quiet = false;
+    bool plots = false; ///< draw the sweep's pictures (tools/plot_sweep.py) at the end
 };
 
 /// Runs the sweep; returns the exit code (2 for a bad sweep file, 3 if any run failed).

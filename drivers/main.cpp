@@ -16,6 +16,7 @@
 
 #include "Groove.h"
 #include "Output.h"
+#include "Plots.h"
 #include "Progress.h"
 #include "RunCommon.h"
 #include "SceneFile.h"
@@ -127,6 +128,7 @@ struct RunOptions {
     bool quiet = false;
     std::string fidelity;
     std::string commandLine;
+    bool plots = false;
 };
 
 int runCommand(const RunOptions& opt) {
@@ -165,7 +167,11 @@ int runCommand(const RunOptions& opt) {
                            versionJson(),
                            wallStart,
                            opt.fidelity.empty() ? "custom" : opt.fidelity};
-            return runCut(scene, ctx);
+            const int rc = runCut(scene, ctx);
+            if (rc == kOk && opt.plots && !drawPictures("plot_run.py", {out})) return kIo;
+            if (rc == kOk && opt.plots && fs::exists(out + "/force.png"))
+                std::cout << "pictures: " << out << "/force.png, " << out << "/spectrum.png\n";
+            return rc;
         }
         // A specimen: the rock only.
         SpecimenTest test(scene.specimen, scene.rock);
@@ -584,6 +590,7 @@ int main(int argc, char** argv) {
     runCmd->add_option("--out", run.out, "output folder (default runs/<timestamp>)");
     runCmd->add_option("--threads", run.threads, "OpenMP threads (0: all)");
     runCmd->add_flag("--quiet", run.quiet, "no progress output");
+    runCmd->add_flag("--plots", run.plots, "draw force.png and spectrum.png of a cut (needs matplotlib)");
     runCmd->add_option("--fidelity", run.fidelity,
                        "resolution preset from the depth: fast, standard or fine (under --set)");
 
@@ -618,6 +625,7 @@ int main(int argc, char** argv) {
     sweepCmd->add_flag("--expand", sweep.expand,
                        "write index.csv, the scenes, commands.txt (GNU parallel) and slurm.sh, run nothing");
     sweepCmd->add_flag("--quiet", sweep.quiet, "no progress output");
+    sweepCmd->add_flag("--plots", sweep.plots, "draw the decrease rates and spectra (needs matplotlib)");
 
     std::vector<std::string> grooveRuns;
     std::string grooveOut;

@@ -171,12 +171,12 @@ TEST_CASE("a cut's run folder: force history, groove files and the summary's cut
     const fs::path out = dir / "out";
     const std::string cmd = std::string(JETPICK_BINARY) +
                             " run --quiet --set jet.mode=none --set pick.depth_mm=4 --set pick.travel_mm=10 "
-                            "--set output.vtk_snapshots=1" +
-                            " --out " + out.string();
+                            "--set output.vtk_snapshots=1 --plots" +
+                            " --out " + out.string() + " > /dev/null";
     REQUIRE(shell(cmd) == 0);
     for (const char* f :
          {"summary.json", "manifest.json", "scene.resolved.toml", "force.csv", "groove_profile.csv",
-          "groove.ply", "groove.stl", "rock.vdb", "rock.pvd", "spectrum.csv"})
+          "groove.ply", "groove.stl", "rock.vdb", "rock.pvd", "spectrum.csv", "force.png", "spectrum.png"})
         CHECK(fs::exists(out / f));
     std::ifstream force(out / "force.csv");
     std::string header;

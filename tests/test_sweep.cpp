@@ -197,7 +197,9 @@ TEST_CASE("jetpick sweep --expand: GNU parallel runs the command lines, --resume
     for (const char* run : {"run-0001", "run-0002", "alone-0001"})
         REQUIRE(fs::exists(dir / "out" / "runs" / run / "summary.json"));
     const auto before = fs::last_write_time(dir / "out" / "runs" / "run-0001" / "summary.json");
-    REQUIRE(shell(sweep + " --resume") == 0);
+    REQUIRE(shell(sweep + " --resume --plots > /dev/null") == 0);
+    CHECK(fs::exists(dir / "out" / "decrease_vs_pressure.png")); // two pressures of one mode
+    CHECK(fs::exists(dir / "out" / "spectra.png"));
     CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0001" / "summary.json") == before);
     const auto rows = readCsv(dir / "out" / "results.csv");
     REQUIRE(rows.size() == 3);
