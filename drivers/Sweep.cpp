@@ -204,6 +204,8 @@ int sweepCommand(const SweepOptions& opt) {
                       << " is not a thread count (1..1024, 0 = all)\n";
             return kBadInput;
         }
+        // The base scene on its own first, so that its errors name its file and line.
+        if (!plan.baseScene.empty()) validateScene(readSceneFile(plan.baseScene), plan.baseScene);
         const std::vector<SweepPoint> points = sweepPoints(plan);
         std::map<std::string, int> alone; // aloneKey -> run index
         std::vector<std::string> keys;

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -222,5 +223,13 @@ TEST_CASE("jetpick sweep: bad input stops with exit code 2 and writes nothing", 
                 " --fidelity sloppy 2> /dev/null") == 2);
     CHECK(shell(std::string(JETPICK_BINARY) + " sweep " + (dir / "missing.toml").string() + " --out " + out +
                 " 2> /dev/null") == 2);
+    // A bad base scene is named with its own line.
+    writeFile(dir / "base.toml", "[pick]\ndepth_mm = -3\n");
+    writeFile(dir / "based.toml", "scene = \"base.toml\"\n[vary]\n\"jet.mode\" = [\"JCP\"]\n");
+    CHECK(shell(std::string(JETPICK_BINARY) + " sweep " + (dir / "based.toml").string() + " --out " + out +
+                " 2> " + (dir / "err.txt").string()) == 2);
+    std::ifstream err(dir / "err.txt");
+    std::string message((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+    CHECK(message.find("base.toml:2") != std::string::npos);
     CHECK(!fs::exists(out));
 }
