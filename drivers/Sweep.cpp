@@ -39,8 +39,8 @@ struct SweepRun {
 
 /// A scene with the preset applied the way `jetpick run` applies it: overrides, preset from the
 /// resulting depth, overrides again.
-SceneDesc resolve(const SweepPlan& plan, const std::vector<std::string>& sets, const std::string& fidelity) {
-    SceneDesc scene = plan.baseScene.empty() ? SceneDesc{} : readSceneFile(plan.baseScene);
+SceneDesc resolve(const SceneDesc& base, const std::vector<std::string>& sets, const std::string& fidelity) {
+    SceneDesc scene = base;
     for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
     if (!fidelity.empty()) {
         applyFidelity(scene, fidelity);
@@ -204,8 +204,8 @@ int sweepCommand(const SweepOptions& opt) {
                       << " is not a thread count (1..1024, 0 = all)\n";
             return kBadInput;
         }
-        // The base scene on its own first, so that its errors name its file and line.
-        if (!plan.baseScene.empty()) validateScene(readSceneFile(plan.baseScene), plan.baseScene);
+        // The base scene, read once: its errors name its own file and line.
+        const SceneDesc base = plan.baseScene.empty() ? SceneDesc{} : readSceneFile(plan.baseScene);
         const std::vector<SweepPoint> points = sweepPoints(plan);
         std::map<std::string, int> alone; // aloneKey -> run index
         std::vector<std::string> keys;
@@ -217,9 +217,9 @@ int sweepCommand(const SweepOptions& opt) {
             r.values = points[k].values;
             SceneDesc scene;
             try {
-                scene = resolve(plan, r.sets, opt.fidelity);
+                scene = resolve(base, r.sets, opt.fidelity);
                 validateScene(scene, opt.file);
-                r.sceneText = sceneToToml(resolve(plan, r.sets, ""), false);
+                r.sceneText = sceneToToml(resolve(base, r.sets, ""), false);
             } catch (const InputError& e) {
                 std::string values;
                 for (size_t a = 0; a < plan.keys.size(); ++a)
@@ -249,7 +249,7 @@ int sweepCommand(const SweepOptions& opt) {
                 for (size_t a = 0; a < plan.keys.size(); ++a)
                     if (plan.keys[a].rfind("jet.", 0) == 0 || plan.keys[a].rfind("water.", 0) == 0)
                         b.values[a].clear();
-                b.sceneText = sceneToToml(resolve(plan, b.sets, ""), false);
+                b.sceneText = sceneToToml(resolve(base, b.sets, ""), false);
                 it = alone.emplace(keys[k], int(runs.size())).first;
                 runs.push_back(std::move(b));
             }

@@ -1,5 +1,6 @@
 #include "SceneFile.h"
 
+#include "InputText.h"
 #include "sim/Cut.h"
 #include "sim/ParamTable.h"
 
@@ -162,15 +163,27 @@ void rejectNonAscii(const std::string& text, const std::string& name) {
     }
 }
 
-SceneDesc parseSceneText(const std::string& text, const std::string& name) {
+std::string readInputFile(const std::string& path, const std::string& what) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "", "cannot open the " + what);
+    std::ostringstream os;
+    os << in.rdbuf();
+    if (in.bad()) throw InputError(path, 0, "", "cannot read the " + what);
+    return os.str();
+}
+
+toml::table parseInputToml(const std::string& text, const std::string& name) {
     rejectNonAscii(text, name);
-    toml::table table;
     try {
-        table = toml::parse(text, name);
+        return toml::parse(text, name);
     } catch (const toml::parse_error& e) {
         throw InputError(name, static_cast<int>(e.source().begin.line), "",
                          "malformed TOML: " + std::string(e.description()));
     }
+}
+
+SceneDesc parseSceneText(const std::string& text, const std::string& name) {
+    const toml::table table = parseInputToml(text, name);
     SceneDesc scene;
     KeyLines lines;
     readTable(scene, table, "", name, lines);
@@ -179,12 +192,7 @@ SceneDesc parseSceneText(const std::string& text, const std::string& name) {
 }
 
 SceneDesc readSceneFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "", "cannot open the scene file");
-    std::ostringstream os;
-    os << in.rdbuf();
-    if (in.bad()) throw InputError(path, 0, "", "cannot read the scene file");
-    return parseSceneText(os.str(), path);
+    return parseSceneText(readInputFile(path, "scene file"), path);
 }
 
 void applyOverride(SceneDesc& scene, const std::string& assignment, int index) {

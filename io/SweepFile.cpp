@@ -1,5 +1,6 @@
 #include "SweepFile.h"
 
+#include "InputText.h"
 #include "SceneFile.h"
 #include "sim/ParamTable.h"
 
@@ -7,8 +8,6 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <toml++/toml.h>
 
 namespace jetpick {
@@ -76,14 +75,7 @@ std::vector<std::string> axisValues(const std::string& key, const toml::node& no
 } // namespace
 
 SweepPlan parseSweepText(const std::string& text, const std::string& name, const std::string& dir) {
-    rejectNonAscii(text, name);
-    toml::table table;
-    try {
-        table = toml::parse(text, name);
-    } catch (const toml::parse_error& e) {
-        throw InputError(name, static_cast<int>(e.source().begin.line), "",
-                         "malformed TOML: " + std::string(e.description()));
-    }
+    const toml::table table = parseInputToml(text, name);
     SweepPlan plan;
     plan.path = name;
     for (const auto& [k, node] : table) {
@@ -162,12 +154,8 @@ SweepPlan parseSweepText(const std::string& text, const std::string& name, const
 }
 
 SweepPlan readSweepFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "", "cannot open the sweep file");
-    std::ostringstream os;
-    os << in.rdbuf();
-    if (in.bad()) throw InputError(path, 0, "", "cannot read the sweep file");
-    return parseSweepText(os.str(), path, std::filesystem::path(path).parent_path().string());
+    return parseSweepText(readInputFile(path, "sweep file"), path,
+                          std::filesystem::path(path).parent_path().string());
 }
 
 std::vector<SweepPoint> sweepPoints(const SweepPlan& plan) {

@@ -1,5 +1,6 @@
 // `jetpick groove`: the overlay table of several runs' grooves, and how many grooves a profile has.
 #include "Groove.h"
+#include "TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -9,13 +10,9 @@
 #include <sys/wait.h>
 
 namespace fs = std::filesystem;
+using jetpick::test::shell;
 
 namespace {
-
-int shell(const std::string& command) {
-    const int rc = std::system(command.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 /// A run folder as a cut leaves it, as far as `jetpick groove` reads it: a groove of depth(y).
 template <class Depth>
@@ -47,8 +44,7 @@ TEST_CASE("a mean profile's separate grooves: runs of columns cut at least half 
 }
 
 TEST_CASE("jetpick groove: one table and one picture for several runs", "[groove][cli]") {
-    const fs::path dir = fs::temp_directory_path() / "jetpick_test_groove";
-    fs::remove_all(dir);
+    const fs::path dir = jetpick::test::tempDir("groove");
     // JSP at l = 2 mm: the kerf merges with the groove; at l = 15 mm it stands apart.
     fakeRun(dir / "jsp2", "JSP", 2, [](double y) { return std::abs(y) < 8 ? 10 - std::abs(y) : 0.0; });
     fakeRun(dir / "jsp15", "JSP", 15,

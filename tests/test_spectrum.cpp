@@ -1,4 +1,5 @@
 // Welch spectra of force histories: Parseval, a pure sine, scipy.signal.welch, and `jetpick spectrum`.
+#include "TestSupport.h"
 #include "analysis/Spectrum.h"
 
 #include <catch2/catch.hpp>
@@ -12,13 +13,9 @@
 
 using namespace jetpick;
 namespace fs = std::filesystem;
+using jetpick::test::shell;
 
 namespace {
-
-int shell(const std::string& command) {
-    const int rc = std::system(command.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 /// Deterministic noise in [-1, 1) (a 64-bit LCG), so the tests do not depend on a library's random
 /// numbers.
@@ -67,9 +64,7 @@ TEST_CASE("Welch PSD: Parseval, a pure sine's peak and amplitude", "[spectrum]")
 }
 
 TEST_CASE("jetpick spectrum matches scipy.signal.welch with the same settings", "[spectrum][cli]") {
-    const fs::path dir = fs::temp_directory_path() / "jetpick_test_spectrum";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = jetpick::test::tempDir("spectrum");
     {
         std::ofstream f(dir / "force.csv");
         f << "travel_mm,time_s,Fc_N,Fn_N,Fs_N\n";

@@ -2,6 +2,7 @@
 // through GNU parallel, and bad input.
 #include "SceneFile.h"
 #include "SweepFile.h"
+#include "TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -16,20 +17,9 @@
 
 using namespace jetpick;
 namespace fs = std::filesystem;
+using jetpick::test::shell;
 
 namespace {
-
-int shell(const std::string& command) {
-    const int rc = std::system(command.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-fs::path freshDir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("jetpick_test_sweep_" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
 
 void writeFile(const fs::path& p, const std::string& text) {
     std::ofstream(p) << text;
@@ -147,7 +137,7 @@ TEST_CASE("a bad sweep file names the file, the line and the key", "[sweep]") {
 }
 
 TEST_CASE("jetpick sweep: runs, pick-alone baselines, decrease rates, --resume", "[sweep][cli]") {
-    const fs::path dir = freshDir("run");
+    const fs::path dir = jetpick::test::tempDir("run");
     writeFile(dir / "s.toml", kTiny + "[vary]\n\"jet.mode\" = [\"none\", \"JCP\"]\n");
     const std::string sweep = std::string(JETPICK_BINARY) + " sweep " + (dir / "s.toml").string() +
                               " --out " + (dir / "out").string() + " --fidelity fast --quiet";
@@ -189,7 +179,7 @@ TEST_CASE("jetpick sweep: runs, pick-alone baselines, decrease rates, --resume",
 TEST_CASE("jetpick sweep --expand: GNU parallel runs the command lines, --resume collects", "[sweep][cli]") {
     if (shell("parallel --version > /dev/null 2>&1") != 0)
         FAIL("GNU parallel is missing (tools/setup.sh installs it)");
-    const fs::path dir = freshDir("parallel");
+    const fs::path dir = jetpick::test::tempDir("parallel");
     writeFile(dir / "s.toml", kTiny + "[vary]\n\"jet.pressure_MPa\" = [25, 40]\n"); // JCP by default
     const std::string sweep = std::string(JETPICK_BINARY) + " sweep " + (dir / "s.toml").string() +
                               " --out " + (dir / "out").string() + " --fidelity fast --quiet";
@@ -210,7 +200,7 @@ TEST_CASE("jetpick sweep --expand: GNU parallel runs the command lines, --resume
 }
 
 TEST_CASE("jetpick sweep: bad input stops with exit code 2 and writes nothing", "[sweep][cli]") {
-    const fs::path dir = freshDir("bad");
+    const fs::path dir = jetpick::test::tempDir("bad");
     writeFile(dir / "bad.toml", "[vary]\n\"pick.depth_mm\" = [5, 200]\n");
     const std::string out = (dir / "out").string();
     CHECK(shell(std::string(JETPICK_BINARY) + " sweep " + (dir / "bad.toml").string() + " --out " + out +
