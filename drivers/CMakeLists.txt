@@ -1,4 +1,4 @@
-add_executable(jetpick main.cpp Groove.cpp RunCut.cpp Sweep.cpp)
+add_executable(jetpick main.cpp Converge.cpp Groove.cpp RunCut.cpp StudyCommon.cpp Sweep.cpp)
 add_dependencies(jetpick jetpick_version)
 target_include_directories(jetpick PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(jetpick PRIVATE jetpick_core jetpick_io jetpick_warnings CLI11::CLI11

@@ -4,24 +4,17 @@
 #include "Plots.h"
 #include "RunCommon.h"
 #include "SceneFile.h"
+#include "StudyCommon.h"
 #include "SweepFile.h"
 #include "sim/Fidelity.h"
 
-#include <chrono>
 #include <cmath>
-#include <fcntl.h>
 #include <filesystem>
 #include <fmt/core.h>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <omp.h>
-#include <spawn.h>
 #include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
-
-extern char** environ;
 
 namespace jetpick::driver {
 namespace {
@@ -37,40 +30,12 @@ struct SweepRun {
     std::string sceneText;           ///< base scene and overrides, resolved, without the preset
 };
 
-/// A scene with the preset applied the way `jetpick run` applies it: overrides, preset from the
-/// resulting depth, overrides again.
-SceneDesc resolve(const SceneDesc& base, const std::vector<std::string>& sets, const std::string& fidelity) {
-    SceneDesc scene = base;
-    for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
-    if (!fidelity.empty()) {
-        applyFidelity(scene, fidelity);
-        for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
-    }
-    return scene;
-}
-
 /// What decides a run's pick-alone twin: the scene with the water and the jet left out.
 std::string aloneKey(SceneDesc scene) {
     scene.jet = JetDesc{};
     scene.water = WaterDesc{};
     scene.jet.mode = "none";
     return sceneToToml(scene, false);
-}
-
-std::string shellQuote(const std::string& s) {
-    if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
-                                          "._-/=+:,") == std::string::npos)
-        return s;
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-std::string csvField(const std::string& s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
 }
 
 /// The `jetpick run` arguments of a run, with paths under `root` ("" for relative ones).
@@ -84,41 +49,6 @@ std::vector<std::string> runArguments(const std::string& exe, const SweepRun& r,
     for (const std::string& s : r.sets) a.insert(a.end(), {"--set", s});
     a.insert(a.end(), {"--out", at + "runs/" + r.name, "--threads", std::to_string(threads), "--quiet"});
     return a;
-}
-
-json readSummary(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) return json();
-    try {
-        return json::parse(in);
-    } catch (const json::exception&) {
-        return json();
-    }
-}
-
-bool completed(const std::string& dir) {
-    const json s = readSummary(dir + "/summary.json");
-    return s.is_object() && s.value("status", "") == "completed";
-}
-
-/// Starts `args` with its output in `log`; returns the child's pid, or -1.
-pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    pid_t pid = -1;
-    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    return rc == 0 ? pid : -1;
-}
-
-std::string number(const json& j, const char* key) {
-    if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "";
-    return fmt::format("{}", j[key].get<double>());
 }
 
 /// results.csv from the runs' summaries.
@@ -147,24 +77,24 @@ void writeResults(const std::string& out, const SweepPlan& plan, const std::vect
         if (auto f = failures.find(r.name); f != failures.end()) status = f->second;
         os << r.name << "," << (r.baseline ? "baseline" : "run") << "," << csvField(status);
         for (const std::string& v : r.values) os << "," << csvField(v);
-        const json empty = json::object();
-        const json& force = s.is_object() && s.contains("force") ? s["force"] : empty;
-        const json& groove = s.is_object() && s.contains("groove") ? s["groove"] : empty;
-        const json& jet = s.is_object() && s.contains("jet") ? s["jet"] : empty;
-        const json& timing = s.is_object() && s.contains("timing") ? s["timing"] : empty;
-        const json& spectrum = s.is_object() && s.contains("spectrum") ? s["spectrum"] : empty;
-        os << "," << (s.is_object() ? csvField(s.value("mode", "")) : "") << "," << number(s, "pressure_MPa")
-           << "," << number(s, "depth_mm") << "," << number(s, "distance_mm") << ","
-           << (s.is_object() ? csvField(s.value("fidelity", "")) : "") << ","
-           << number(force, "cutting_mean_N") << "," << number(force, "cutting_std_N") << ","
-           << number(force, "cutting_peak_N") << "," << number(force, "cutting_max_N") << ","
-           << number(force, "normal_mean_N") << "," << number(force, "lateral_mean_N") << ","
-           << number(force, "chips") << "," << number(force, "chip_spacing_mm") << ","
-           << number(groove, "area_mm2") << "," << number(groove, "width_mm") << ","
-           << number(groove, "depth_mm") << "," << number(groove, "volume_mm3") << ","
-           << number(s, "specific_energy_MJ_per_m3") << "," << number(spectrum, "dominant_freq_per_mm") << ","
-           << number(spectrum, "dominant_freq_Hz") << "," << number(spectrum, "chip_band_power_fraction")
-           << "," << number(jet, "force_on_rock_mean_N") << "," << number(timing, "wall_s") << ",";
+        const json& force = jsonBlock(s, "force");
+        const json& groove = jsonBlock(s, "groove");
+        const json& jet = jsonBlock(s, "jet");
+        const json& timing = jsonBlock(s, "timing");
+        const json& spectrum = jsonBlock(s, "spectrum");
+        os << "," << (s.is_object() ? csvField(s.value("mode", "")) : "") << ","
+           << jsonNumber(s, "pressure_MPa") << "," << jsonNumber(s, "depth_mm") << ","
+           << jsonNumber(s, "distance_mm") << "," << (s.is_object() ? csvField(s.value("fidelity", "")) : "")
+           << "," << jsonNumber(force, "cutting_mean_N") << "," << jsonNumber(force, "cutting_std_N") << ","
+           << jsonNumber(force, "cutting_peak_N") << "," << jsonNumber(force, "cutting_max_N") << ","
+           << jsonNumber(force, "normal_mean_N") << "," << jsonNumber(force, "lateral_mean_N") << ","
+           << jsonNumber(force, "chips") << "," << jsonNumber(force, "chip_spacing_mm") << ","
+           << jsonNumber(groove, "area_mm2") << "," << jsonNumber(groove, "width_mm") << ","
+           << jsonNumber(groove, "depth_mm") << "," << jsonNumber(groove, "volume_mm3") << ","
+           << jsonNumber(s, "specific_energy_MJ_per_m3") << ","
+           << jsonNumber(spectrum, "dominant_freq_per_mm") << "," << jsonNumber(spectrum, "dominant_freq_Hz")
+           << "," << jsonNumber(spectrum, "chip_band_power_fraction") << ","
+           << jsonNumber(jet, "force_on_rock_mean_N") << "," << jsonNumber(timing, "wall_s") << ",";
         if (r.baselineOf >= 0) {
             os << runs[size_t(r.baselineOf)].name << ",";
             const double alone = meanFc(size_t(r.baselineOf)), with = meanFc(k);
@@ -217,9 +147,9 @@ int sweepCommand(const SweepOptions& opt) {
             r.values = points[k].values;
             SceneDesc scene;
             try {
-                scene = resolve(base, r.sets, opt.fidelity);
+                scene = resolveScene(base, r.sets, opt.fidelity);
                 validateScene(scene, opt.file);
-                r.sceneText = sceneToToml(resolve(base, r.sets, ""), false);
+                r.sceneText = sceneToToml(resolveScene(base, r.sets, ""), false);
             } catch (const InputError& e) {
                 std::string values;
                 for (size_t a = 0; a < plan.keys.size(); ++a)
@@ -249,7 +179,7 @@ int sweepCommand(const SweepOptions& opt) {
                 for (size_t a = 0; a < plan.keys.size(); ++a)
                     if (plan.keys[a].rfind("jet.", 0) == 0 || plan.keys[a].rfind("water.", 0) == 0)
                         b.values[a].clear();
-                b.sceneText = sceneToToml(resolve(base, b.sets, ""), false);
+                b.sceneText = sceneToToml(resolveScene(base, b.sets, ""), false);
                 it = alone.emplace(keys[k], int(runs.size())).first;
                 runs.push_back(std::move(b));
             }
@@ -262,12 +192,7 @@ int sweepCommand(const SweepOptions& opt) {
 
     const int total = opt.threads > 0 ? opt.threads : omp_get_num_procs();
     const int threads = std::max(1, total / opt.jobs);
-    std::string exe;
-    try {
-        exe = fs::canonical("/proc/self/exe").string();
-    } catch (const fs::filesystem_error&) {
-        exe = "jetpick";
-    }
+    const std::string exe = selfExecutable();
 
     // 2. The run list: index, scenes, command lines, the job array.
     const std::string out = opt.out;
@@ -324,7 +249,7 @@ int sweepCommand(const SweepOptions& opt) {
     // 3. The runs, `jobs` processes at once.
     std::vector<size_t> pending;
     for (size_t k = 0; k < runs.size(); ++k)
-        if (!(opt.resume && completed(out + "/runs/" + runs[k].name))) pending.push_back(k);
+        if (!(opt.resume && runCompleted(out + "/runs/" + runs[k].name))) pending.push_back(k);
     if (!opt.quiet)
         std::cout << fmt::format(
                          "{}: {} runs ({} added pick-alone), {} to run, {} at a time on {} thread{} each\n",
@@ -332,40 +257,11 @@ int sweepCommand(const SweepOptions& opt) {
                          threads == 1 ? "" : "s")
                   << std::flush;
     const std::string root = fs::absolute(out).string();
-    std::map<pid_t, std::pair<size_t, std::chrono::steady_clock::time_point>> running;
-    std::map<std::string, std::string> failures;
-    size_t next = 0, done = 0;
-    while (next < pending.size() || !running.empty()) {
-        while (next < pending.size() && running.size() < size_t(opt.jobs)) {
-            const size_t k = pending[next++];
-            const SweepRun& r = runs[k];
-            const pid_t pid =
-                spawn(runArguments(exe, r, opt, root, threads), root + "/runs/" + r.name + ".log");
-            if (pid < 0) {
-                failures[r.name] = "failed to start";
-                ++done;
-                continue;
-            }
-            running[pid] = {k, std::chrono::steady_clock::now()};
-        }
-        if (running.empty()) continue;
-        int status = 0;
-        const pid_t pid = waitpid(-1, &status, 0);
-        auto it = running.find(pid);
-        if (it == running.end()) continue;
-        const SweepRun& r = runs[it->second.first];
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
-        running.erase(it);
-        ++done;
-        const int code =
-            WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-        if (code != 0) failures[r.name] = fmt::format("failed (exit {}, see runs/{}.log)", code, r.name);
-        if (!opt.quiet)
-            std::cout << fmt::format("[{}/{}] {} {} in {:.0f} s\n", done, pending.size(), r.name,
-                                     code == 0 ? "completed" : fmt::format("failed (exit {})", code), seconds)
-                      << std::flush;
-    }
+    std::vector<ChildRun> children;
+    for (size_t k : pending)
+        children.push_back({runs[k].name, runArguments(exe, runs[k], opt, root, threads),
+                            root + "/runs/" + runs[k].name + ".log", "runs/" + runs[k].name + ".log"});
+    const std::map<std::string, std::string> failures = runChildren(children, opt.jobs, opt.quiet);
 
     // 4. The results, from the summaries alone.
     try {

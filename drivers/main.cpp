@@ -8,12 +8,14 @@
 //   jetpick verify ucs wave --json
 //   jetpick bench --json
 //   jetpick sweep study.toml --out runs/study --fidelity fast --jobs 2
+//   jetpick converge --set pick.travel_mm=40 --levels coarse,fast,standard --repeats 3 --out runs/conv
 //   jetpick spectrum runs/cut/force.csv --depth-mm 10
 //   jetpick groove runs/jsp2 runs/jsp15 --out runs/grooves
 //   jetpick scene --print-defaults
 //
 // Exit codes: 0 success, 1 failed verification, 2 bad input, 3 numerical failure, 4 I/O error.
 
+#include "Converge.h"
 #include "Groove.h"
 #include "Output.h"
 #include "Plots.h"
@@ -592,7 +594,7 @@ int main(int argc, char** argv) {
     runCmd->add_flag("--quiet", run.quiet, "no progress output");
     runCmd->add_flag("--plots", run.plots, "draw force.png and spectrum.png of a cut (needs matplotlib)");
     runCmd->add_option("--fidelity", run.fidelity,
-                       "resolution preset from the depth: fast, standard or fine (under --set)");
+                       "resolution preset from the depth: coarse, fast, standard or fine (under --set)");
 
     std::vector<std::string> verifyNames, verifyOverrides;
     bool verifyList = false, verifyJson = false;
@@ -626,6 +628,23 @@ int main(int argc, char** argv) {
                        "write index.csv, the scenes, commands.txt (GNU parallel) and slurm.sh, run nothing");
     sweepCmd->add_flag("--quiet", sweep.quiet, "no progress output");
     sweepCmd->add_flag("--plots", sweep.plots, "draw the decrease rates and spectra (needs matplotlib)");
+
+    ConvergeOptions conv;
+    std::string convLevels;
+    auto* convCmd =
+        app.add_subcommand("converge", "a cut at a ladder of fidelities: error against wall time");
+    convCmd->add_option("scene", conv.scene, "scene file (TOML; default: the built-in scene)");
+    convCmd->add_option("--set", conv.sets, "override a scene key for every level: key=value")->take_all();
+    convCmd->add_option("--out", conv.out, "converge folder")->required();
+    convCmd->add_option("--levels", convLevels,
+                        "presets, coarsest first, comma-separated; the last is the reference "
+                        "(default: coarse,fast,standard,fine)");
+    convCmd->add_option("--repeats", conv.repeats, "runs per level at depths 0.5 % apart (default 1)");
+    convCmd->add_option("--jobs", conv.jobs, "runs at once (default 1); the threads are split between them");
+    convCmd->add_option("--threads", conv.threads, "threads in all (0: all cores)");
+    convCmd->add_flag("--resume", conv.resume, "skip runs whose summary.json says completed");
+    convCmd->add_flag("--quiet", conv.quiet, "no progress output");
+    convCmd->add_flag("--plots", conv.plots, "draw converge.png (needs matplotlib)");
 
     std::vector<std::string> grooveRuns;
     std::string grooveOut;
@@ -672,6 +691,11 @@ int main(int argc, char** argv) {
         if (benchCmd->parsed()) return benchCommand(benchJson, benchThreads, benchSize, benchSteps);
         if (sweepCmd->parsed()) return sweepCommand(sweep);
         if (spectrumCmd->parsed()) return spectrumCommand(spec);
+        if (convCmd->parsed()) {
+            std::stringstream ss(convLevels);
+            for (std::string l; std::getline(ss, l, ',');) conv.levels.push_back(l);
+            return convergeCommand(conv);
+        }
         if (grooveCmd->parsed()) return grooveCommand(grooveRuns, grooveOut);
         if (sceneCmd->parsed()) {
             if (printLayouts) {

@@ -6,9 +6,13 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 namespace jetpick::test {
 
@@ -36,6 +40,31 @@ inline std::filesystem::path tempDir(const std::string& name) {
 inline int shell(const std::string& cmd) {
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// A CSV file with a header line (results.csv, index.csv, converge.csv) as rows of column name ->
+/// value. Plain fields only: no quoted commas.
+inline std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::string line;
+    std::vector<std::string> header;
+    std::vector<std::map<std::string, std::string>> rows;
+    auto split = [](const std::string& s) {
+        std::vector<std::string> f;
+        std::stringstream ss(s);
+        std::string x;
+        while (std::getline(ss, x, ',')) f.push_back(x);
+        if (!s.empty() && s.back() == ',') f.emplace_back();
+        return f;
+    };
+    if (std::getline(in, line)) header = split(line);
+    while (std::getline(in, line)) {
+        const auto f = split(line);
+        std::map<std::string, std::string> row;
+        for (size_t i = 0; i < header.size(); ++i) row[header[i]] = i < f.size() ? f[i] : "";
+        rows.push_back(row);
+    }
+    return rows;
 }
 
 } // namespace jetpick::test

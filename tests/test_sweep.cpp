@@ -17,36 +17,13 @@
 
 using namespace jetpick;
 namespace fs = std::filesystem;
+using jetpick::test::readCsv;
 using jetpick::test::shell;
 
 namespace {
 
 void writeFile(const fs::path& p, const std::string& text) {
     std::ofstream(p) << text;
-}
-
-/// results.csv or index.csv as rows of column name -> value.
-std::vector<std::map<std::string, std::string>> readCsv(const fs::path& p) {
-    std::ifstream in(p);
-    std::string line;
-    std::vector<std::string> header;
-    std::vector<std::map<std::string, std::string>> rows;
-    auto split = [](const std::string& s) {
-        std::vector<std::string> f;
-        std::stringstream ss(s);
-        std::string x;
-        while (std::getline(ss, x, ',')) f.push_back(x);
-        if (!s.empty() && s.back() == ',') f.emplace_back();
-        return f;
-    };
-    if (std::getline(in, line)) header = split(line);
-    while (std::getline(in, line)) {
-        const auto f = split(line);
-        std::map<std::string, std::string> row;
-        for (size_t i = 0; i < header.size(); ++i) row[header[i]] = i < f.size() ? f[i] : "";
-        rows.push_back(row);
-    }
-    return rows;
 }
 
 double summaryFc(const fs::path& run) {

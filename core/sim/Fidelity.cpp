@@ -12,6 +12,7 @@ struct Preset {
 };
 
 constexpr Preset kPresets[] = {
+    {"coarse", 6.0, 3.0, 2.5, 300.0, 0.1, 2.0},
     {"fast", 8.0, 3.0, 3.0, 300.0, 0.1, 2.0},
     {"standard", 10.0, 5.0, 5.0, 300.0, 0.1, 3.0},
     {"fine", 16.0, 4.0, 8.0, 100.0, 0.3, 3.0},
@@ -32,7 +33,7 @@ void applyFidelity(SceneDesc& scene, const std::string& level) {
     const auto it = std::find_if(std::begin(kPresets), std::end(kPresets),
                                  [&](const Preset& p) { return level == p.name; });
     if (it == std::end(kPresets))
-        throw std::invalid_argument("unknown fidelity '" + level + "' (fast, standard or fine)");
+        throw std::invalid_argument("unknown fidelity '" + level + "' (coarse, fast, standard or fine)");
     const double voxel = scene.pick.depth / it->depthsPerVoxel;
     scene.rock.voxelSize = voxel;
     scene.water.particleSpacing =

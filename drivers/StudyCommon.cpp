@@ -1,0 +1,134 @@
+#include "StudyCommon.h"
+
+#include "SceneFile.h"
+#include "sim/Fidelity.h"
+
+#include <chrono>
+#include <fcntl.h>
+#include <filesystem>
+#include <fmt/core.h>
+#include <fstream>
+#include <iostream>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace jetpick::driver {
+namespace {
+
+/// Starts `args` with its output in `log`; returns the child's pid, or -1.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    return rc == 0 ? pid : -1;
+}
+
+} // namespace
+
+std::map<std::string, std::string> runChildren(const std::vector<ChildRun>& children, int jobs, bool quiet) {
+    std::map<pid_t, std::pair<size_t, std::chrono::steady_clock::time_point>> running;
+    std::map<std::string, std::string> failures;
+    size_t next = 0, done = 0;
+    while (next < children.size() || !running.empty()) {
+        while (next < children.size() && running.size() < size_t(std::max(1, jobs))) {
+            const size_t k = next++;
+            const pid_t pid = spawn(children[k].args, children[k].log);
+            if (pid < 0) {
+                failures[children[k].name] = "failed to start";
+                ++done;
+                continue;
+            }
+            running[pid] = {k, std::chrono::steady_clock::now()};
+        }
+        if (running.empty()) continue;
+        int status = 0;
+        const pid_t pid = waitpid(-1, &status, 0);
+        auto it = running.find(pid);
+        if (it == running.end()) continue;
+        const ChildRun& c = children[it->second.first];
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
+        running.erase(it);
+        ++done;
+        const int code =
+            WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+        if (code != 0) failures[c.name] = fmt::format("failed (exit {}, see {})", code, c.logShown);
+        if (!quiet)
+            std::cout << fmt::format("[{}/{}] {} {} in {:.0f} s\n", done, children.size(), c.name,
+                                     code == 0 ? "completed" : fmt::format("failed (exit {})", code), seconds)
+                      << std::flush;
+    }
+    return failures;
+}
+
+SceneDesc resolveScene(const SceneDesc& base, const std::vector<std::string>& sets,
+                       const std::string& fidelity) {
+    SceneDesc scene = base;
+    for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
+    if (!fidelity.empty()) {
+        applyFidelity(scene, fidelity);
+        for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
+    }
+    return scene;
+}
+
+std::string selfExecutable() {
+    try {
+        return std::filesystem::canonical("/proc/self/exe").string();
+    } catch (const std::filesystem::filesystem_error&) {
+        return "jetpick";
+    }
+}
+
+json readSummary(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return json();
+    try {
+        return json::parse(in);
+    } catch (const json::exception&) {
+        return json();
+    }
+}
+
+bool runCompleted(const std::string& dir) {
+    const json s = readSummary(dir + "/summary.json");
+    return s.is_object() && s.value("status", "") == "completed";
+}
+
+std::string jsonNumber(const json& j, const char* key) {
+    if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "";
+    return fmt::format("{}", j[key].get<double>());
+}
+
+const json& jsonBlock(const json& j, const char* key) {
+    static const json empty = json::object();
+    return j.is_object() && j.contains(key) && j[key].is_object() ? j[key] : empty;
+}
+
+std::string shellQuote(const std::string& s) {
+    if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+                                          "._-/=+:,") == std::string::npos)
+        return s;
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+} // namespace jetpick::driver

@@ -1,0 +1,53 @@
+#pragma once
+// What the study drivers (sweep, converge) share: `jetpick run` child processes, a fixed number at
+// a time, and reading back the summaries they leave.
+
+#include "RunCommon.h"
+#include "sim/SceneDesc.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace jetpick::driver {
+
+/// One child process: its argument vector (argv[0] a path) and the file its output goes to.
+struct ChildRun {
+    std::string name;              ///< for progress lines and failures
+    std::vector<std::string> args; ///< argv, argv[0] the executable's path
+    std::string log;               ///< stdout and stderr go here
+    std::string logShown;          ///< how a failure message names the log
+};
+
+/// Runs `children`, `jobs` at a time, and waits for all of them; prints one line per finished
+/// child unless `quiet`. Returns the failures: name -> "failed (exit N, see LOG)".
+std::map<std::string, std::string> runChildren(const std::vector<ChildRun>& children, int jobs, bool quiet);
+
+/// A scene with the preset applied the way `jetpick run` applies it: overrides, the preset from
+/// the resulting depth ("" for none), the overrides again (so an explicit resolution knob wins).
+/// Throws InputError for a bad override.
+SceneDesc resolveScene(const SceneDesc& base, const std::vector<std::string>& sets,
+                       const std::string& fidelity);
+
+/// This program's own path, for running it again as a child.
+std::string selfExecutable();
+
+/// A run's summary.json, or null when it is missing or unreadable.
+json readSummary(const std::string& path);
+
+/// True when DIR/summary.json says completed.
+bool runCompleted(const std::string& dir);
+
+/// `j[key]` as shortest round-trip text, or "" when it is not a number.
+std::string jsonNumber(const json& j, const char* key);
+
+/// `j[key]` when it is an object, or an empty object.
+const json& jsonBlock(const json& j, const char* key);
+
+/// A word for a POSIX shell: unchanged when safe, single-quoted otherwise.
+std::string shellQuote(const std::string& s);
+
+/// A CSV field: unchanged, or double-quoted when it holds a comma, quote or newline.
+std::string csvField(const std::string& s);
+
+} // namespace jetpick::driver
