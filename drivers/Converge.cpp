@@ -125,7 +125,7 @@ int convergeCommand(const ConvergeOptions& opt) {
     }
 
     std::vector<LadderRun> runs;
-    std::map<std::string, SceneDesc> resolved; // run name -> scene at its level
+    std::map<std::string, SceneDesc> levelScene; // the scene at each level, at its own depth
     bool withJet = false;
     try {
         const SceneDesc base = opt.scene.empty() ? SceneDesc{} : readSceneFile(opt.scene);
@@ -139,7 +139,8 @@ int convergeCommand(const ConvergeOptions& opt) {
         }
         withJet = user.jet.mode != "none";
         const std::vector<double> depths = repeatDepths(user.pick.depth, opt.repeats);
-        for (const std::string& level : levels)
+        for (const std::string& level : levels) {
+            levelScene.emplace(level, resolveScene(base, opt.sets, level));
             for (int k = 0; k < opt.repeats; ++k)
                 for (int twin = 0; twin < (withJet ? 2 : 1); ++twin) {
                     LadderRun r;
@@ -152,9 +153,9 @@ int convergeCommand(const ConvergeOptions& opt) {
                     SceneDesc scene = resolveScene(base, r.sets, level);
                     validateScene(scene, origin);
                     r.sceneText = sceneToToml(resolveScene(base, r.sets, ""), false);
-                    resolved.emplace(r.name, scene);
                     runs.push_back(std::move(r));
                 }
+        }
     } catch (const InputError& e) {
         std::cerr << "jetpick: " << e.what() << "\n";
         return kBadInput;
@@ -258,7 +259,7 @@ int convergeCommand(const ConvergeOptions& opt) {
     csv << "\n";
     json levelsJson = json::array();
     for (const LevelResult& L : results) {
-        const SceneDesc& scene = resolved.at(L.name + "-r1");
+        const SceneDesc& scene = levelScene.at(L.name);
         std::vector<double> err, errSe;
         for (size_t i = 0; i < quantities.size(); ++i) {
             const double r = ref.q[i].mean;
@@ -301,7 +302,7 @@ int convergeCommand(const ConvergeOptions& opt) {
                               {"quantities", q}});
     }
     json depths = json::array();
-    for (double d : repeatDepths(resolved.at(levels.front() + "-r1").pick.depth, opt.repeats))
+    for (double d : repeatDepths(levelScene.at(levels.front()).pick.depth, opt.repeats))
         depths.push_back(d * 1e3);
     const json doc = {{"scene", opt.scene.empty() ? "(built-in default)" : opt.scene},
                       {"sets", opt.sets},

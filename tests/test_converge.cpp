@@ -86,8 +86,8 @@ TEST_CASE("jetpick converge: levels, repeats, pick-alone twins, errors against t
         CHECK(std::stod(rows[i].at("Fc_mean_N_se")) == Approx(se).epsilon(1e-9));
     }
     CHECK(std::stod(rows[1].at("Fc_mean_N_err_rel")) == 0.0);
-    CHECK(std::stod(rows[0].at("voxel_mm")) == Approx(8.0 / 6.0 * 0.9975)); // coarse: d / 6 at 7.98 mm
-    CHECK(std::stod(rows[1].at("voxel_mm")) == Approx(8.0 / 8.0 * 0.9975));
+    CHECK(std::stod(rows[0].at("voxel_mm")) == Approx(8.0 / 6.0)); // coarse: d / 6 at the scene's 8 mm
+    CHECK(std::stod(rows[1].at("voxel_mm")) == Approx(8.0 / 8.0));
     std::ifstream in(out / "converge.json");
     const auto doc = nlohmann::json::parse(in);
     CHECK(doc["reference"] == "fast");

@@ -409,19 +409,22 @@ TEST_CASE("no water passes through intact rock at the presets' particle-to-cell 
             }
 }
 
-TEST_CASE("the fast preset's coarse water still carries the jet's momentum onto a plate", "[coupling][sph]") {
-    // The default scene at `fast` runs the water at a third of the jet's radius; the jet-plate
-    // check of `verify` runs at a tenth. At the coarse spacing the force on the plate is still
-    // rho0 A v^2 within 5 % (the emitted momentum flux); the axis pressure is reported, not
-    // checked (it needs the finer spacing).
-    SceneDesc scene;
-    applyFidelity(scene, "fast");
-    REQUIRE(scene.water.particleSpacing >= scene.jet.radius / 3.0 - 1e-12);
-    const JetPlateResult r = runJetPlate(scene, 40e6, 5.0 * scene.jet.radius);
-    const double area = M_PI * scene.jet.radius * scene.jet.radius;
-    const double force = scene.water.density * area * r.speed * r.speed;
-    INFO("dx " << scene.water.particleSpacing * 1e3 << " mm: force " << r.force << " N against " << force
-               << " N; axis pressure " << r.stagnationPressure * 1e-6 << " MPa against "
-               << 0.5e-6 * scene.water.density * r.speed * r.speed << " MPa");
-    CHECK(r.force == Approx(force).epsilon(0.05));
+TEST_CASE("the coarse and fast presets' water still carries the jet's momentum onto a plate",
+          "[coupling][sph]") {
+    // The default scene at `fast` runs the water at a third of the jet's radius, at `coarse` at
+    // R / 2.5; the jet-plate check of `verify` runs at a tenth. At the coarse spacings the force on
+    // the plate is still rho0 A v^2 within 5 % (the emitted momentum flux); the axis pressure is
+    // reported, not checked (it needs the finer spacing).
+    for (const char* level : {"coarse", "fast"}) {
+        SceneDesc scene;
+        applyFidelity(scene, level);
+        REQUIRE(scene.water.particleSpacing >= scene.jet.radius / 3.0 - 1e-12);
+        const JetPlateResult r = runJetPlate(scene, 40e6, 5.0 * scene.jet.radius);
+        const double area = M_PI * scene.jet.radius * scene.jet.radius;
+        const double force = scene.water.density * area * r.speed * r.speed;
+        INFO(level << ", dx " << scene.water.particleSpacing * 1e3 << " mm: force " << r.force
+                   << " N against " << force << " N; axis pressure " << r.stagnationPressure * 1e-6
+                   << " MPa against " << 0.5e-6 * scene.water.density * r.speed * r.speed << " MPa");
+        CHECK(r.force == Approx(force).epsilon(0.05));
+    }
 }

@@ -146,6 +146,22 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     CHECK(pushed < -10.0); // the jet's push is of the order of rho A v^2 = 251 N
     CHECK(std::isfinite(cut.rock().energy.balanceErrorRel()));
 
+    // A runaway particle (here made by hand: 1e8 m/s) collapses the water's step; the cut stops
+    // with a NumericalError that names the particle, instead of crawling on at 1e-15 s a step.
+    {
+        CutSimulation runaway(wet);
+        const size_t primed = runaway.jet()->fluid().particles().size();
+        while (runaway.jet()->fluid().particles().size() < 3 * primed) runaway.step(); // water off the nozzle
+        for (double& v : runaway.jet()->fluid().particles().vx) v = 1e8; // the nozzle holds its own
+        try {
+            for (int s = 0; s < 100; ++s) runaway.step();
+            FAIL("expected a NumericalError");
+        } catch (const NumericalError& e) {
+            CHECK(std::string(e.what()).find("time step collapsed") != std::string::npos);
+            CHECK(std::string(e.what()).find("1e+08 m/s") != std::string::npos);
+        }
+    }
+
     // JCP: the jet leaves the nose where the pick presses the rock; the two loads share nodes and
     // are merged, one load per node, and the energy account closes.
     SceneDesc centre = wet;

@@ -380,9 +380,43 @@ TEST_CASE("water on a wall: the wall's force is the water's momentum change, and
         CHECK(std::abs(after.momentum[a] - before.momentum[a] + impulse[a]) < 1e-12 * impulseScale);
     // The wall stopped the column: the water moves out sideways, not down.
     CHECK(after.momentum[2] > -0.05 * std::abs(before.momentum[2]));
+
     // No water passed the wall's first layer of particles (half a spacing below its surface); the
     // water that falls past the plate's edge is not counted.
     CHECK(lowest > -0.5 * dx);
+}
+
+TEST_CASE("a wall at rest does no work on the water: its energy is kept to the time step's order",
+          "[sph][wall]") {
+    // The column of the test above, shorter, until it has mostly turned: its kinetic energy goes
+    // into internal energy (compression, artificial viscosity) and the sum is kept but for the
+    // first-order error of the time integration, which halves with the step. (Had the water taken
+    // only half of a wall pair's work, 7 % of the kinetic energy would be lost at any step.)
+    auto energyError = [](double cfl) {
+        FluidParams fp;
+        fp.spacing = 0.1e-3;
+        fp.cfl = cfl;
+        WcsphFluid fluid(fp);
+        const double dx = fp.spacing;
+        addPlate(fluid, 1.2e-3, dx);
+        addColumn(fluid, 0.3e-3, 0.6e-3, 0.6 * dx, 346.0, dx);
+        const FluidTotals before = fluid.totals();
+        for (double t = 0; t < 3e-6;) {
+            fluid.computeRates();
+            const double dt = fluid.stableTimeStep();
+            fluid.advance(dt);
+            t += dt;
+        }
+        const FluidTotals after = fluid.totals();
+        INFO("cfl " << cfl << ": kinetic " << before.kinetic << " -> " << after.kinetic << " J, internal "
+                    << before.internal << " -> " << after.internal << " J");
+        CHECK(after.internal > 0.1 * before.kinetic); // the collision happened
+        return (after.kinetic + after.internal - before.kinetic - before.internal) / before.kinetic;
+    };
+    const double coarse = energyError(0.1), fine = energyError(0.05);
+    INFO("relative energy error " << coarse << " at cfl 0.1, " << fine << " at 0.05");
+    CHECK(std::abs(coarse) < 0.03);
+    CHECK(std::abs(fine) < 0.6 * std::abs(coarse) + 1e-3);
 }
 
 TEST_CASE("water driven into a solid stops at its face, slides along it, and the wall takes the impulse",

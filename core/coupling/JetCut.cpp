@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +20,8 @@ constexpr double kRegion = 8e-3;
 /// How far the region reaches behind the tip or the aim point, whichever is farther back: the
 /// water behind it runs off along the cut groove, where the pick no longer cuts.
 constexpr double kBehind = 4e-3;
+/// A water step below this fraction of the free jet's is a runaway, not physics: the run stops.
+constexpr double kCollapsedStep = 1e-3;
 /// Water slower than this fraction of the free jet's speed and farther than kSettledDistance
 /// from the aim point has settled into a film: it is removed.
 constexpr double kSettledSpeed = 0.02;
@@ -41,6 +44,11 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     mNozzle->prime(*mFluid);
     mEmitted = mFluid->particles().size();
     mBackPressureTime = 4.0 * mLayout.radius / mFluid->params().eos.c;
+    {
+        const sph::FluidParams& fp = mFluid->params();
+        const double v = mLayout.speed;
+        mJetStep = fp.cfl * mFluid->kernel().h / (std::max(fp.eos.c, fp.eos.shockSpeed(v)) + v);
+    }
     mPickWall = PickWall(PickGeometry(pickShapeFromScene(scene.pick)), mLayout, waterRegion(),
                          scene.water.particleSpacing, mFluid->kernel().support());
     // The solids behind the walls, where the walls are: the pick's steel, and the rock's live cells
@@ -69,6 +77,28 @@ void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {
     mWall.rebuild(rock, {plus(tip, region.lo), plus(tip, region.hi)}, mFluid->wall());
     mEroded = rock.erodedCells;
     mWallTipX = tip[0];
+}
+
+std::string JetCut::collapseReport() const {
+    const auto& p = mFluid->particles();
+    size_t fastest = 0;
+    double v2 = -1;
+    for (size_t i = 0; i < p.size(); ++i) {
+        const double w2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+        if (w2 > v2) {
+            v2 = w2;
+            fastest = i;
+        }
+    }
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "water: the time step collapsed to %.3g s (the free jet's is %.3g s); the fastest of %zu "
+                  "particles moves at %.4g m/s at (%.3f, %.3f, %.3f) mm from the tip, density %.1f kg/m^3",
+                  mLastStable, mJetStep, p.size(), std::sqrt(std::max(v2, 0.0)),
+                  p.size() ? (p.x[fastest] - mTip[0]) * 1e3 : 0.0,
+                  p.size() ? (p.y[fastest] - mTip[1]) * 1e3 : 0.0,
+                  p.size() ? (p.z[fastest] - mTip[2]) * 1e3 : 0.0, p.size() ? p.rho[fastest] : 0.0);
+    return buf;
 }
 
 JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVelocity, bool rockChanged) {
@@ -129,6 +159,8 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
             }
             const std::array<double, 3> held = mNozzle->constrain(*mFluid);
             mLastStable = mFluid->stableTimeStep();
+            if (!(mLastStable >= kCollapsedStep * mJetStep))
+                throw NumericalError(collapseReport(), rock.step, rock.time);
             const double dt = land ? std::min(mLastStable, mOwed) : mLastStable;
             for (size_t a = 0; a < 3; ++a) nozzleImpulse[a] += held[a] * dt;
             // The pump cannot push against more than its pressure: the exit speed follows the

@@ -32,6 +32,7 @@
 
 #include <array>
 #include <memory>
+#include <string>
 
 namespace jetpick {
 
@@ -56,6 +57,7 @@ class JetCut {
 
     const JetLayout& layout() const { return mLayout; }
     const sph::WcsphFluid& fluid() const { return *mFluid; }
+    sph::WcsphFluid& fluid() { return *mFluid; }
     size_t peakParticles() const { return mPeak; }
     size_t wallParticles() const { return mFluid->wall().size(); }
     size_t pickWallParticles() const { return mPickWall.size(); }
@@ -84,6 +86,8 @@ class JetCut {
 
   private:
     void rebuildWall(const RockModel& rock, const Vec3& tip);
+    /// The message of a collapsed water step: the step, the fastest particle, where it is.
+    std::string collapseReport() const;
     /// The box where the water lives, relative to the tip: water outside it is removed.
     Box waterRegion() const;
 
@@ -105,6 +109,7 @@ class JetCut {
     double mBackPressure = 0, mBackPressureTime = 1e-6, mSpeedTime = 0;
     double mOwed = 0;             ///< water time owed to the rock's clock, s (negative: the water is ahead)
     double mLastStable = 0;       ///< the water's last stable step, s
+    double mJetStep = 0;          ///< the free jet's stable step, s: the scale of a collapse
     JetStepReport mLoad;          ///< the mean load of the last water steps, held between them
     std::vector<NodeLoad> mLoads; ///< its node loads
 };

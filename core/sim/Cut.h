@@ -93,6 +93,7 @@ class CutSimulation {
     size_t contactCandidates() const { return mContact->candidates(); }
     /// The water jet, or null for jet.mode = "none" (no particle is ever made then).
     const JetCut* jet() const { return mJet.get(); }
+    JetCut* jet() { return mJet.get(); }
 
   private:
     void buildWindow(bool first);

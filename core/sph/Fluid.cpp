@@ -293,19 +293,21 @@ void WcsphFluid::computeRates() {
     for (size_t i = 0; i < n; ++i) {
         const Self s{g.x[i],  g.y[i],   g.z[i],  g.vx[i], g.vy[i],
                      g.vz[i], g.rho[i], g.pr[i], g.c[i],  g.invRho[i]};
-        Sums<VecD> v;
+        Sums<VecD> v, vw; // the water pairs, the wall pairs
         const uint32_t cell = fluidCell[i];
         pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mCells, cell, fluidNb, k, v)
                           : sumParticle<KernelKind::CubicSpline>(s, mCells, cell, fluidNb, k, v);
         if (nw > 0)
-            pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mWallCells, cell, wallNb, kWall, v)
-                              : sumParticle<KernelKind::CubicSpline>(s, mWallCells, cell, wallNb, kWall, v);
-        // Combine.
-        mDrho[i] = k.mass * lanes::sum(v.drho) - diffusionScale * lanes::sum(v.diffusion);
-        mAx[i] = k.mass * lanes::sum(v.ax);
-        mAy[i] = k.mass * lanes::sum(v.ay);
-        mAz[i] = k.mass * lanes::sum(v.az);
-        mDe[i] = 0.5 * k.mass * lanes::sum(v.de);
+            pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mWallCells, cell, wallNb, kWall, vw)
+                              : sumParticle<KernelKind::CubicSpline>(s, mWallCells, cell, wallNb, kWall, vw);
+        // Combine. The work of a water pair is shared by its two particles; that of a wall pair
+        // goes to the water particle alone (the wall has no energy), see the header.
+        mDrho[i] = k.mass * (lanes::sum(v.drho) + lanes::sum(vw.drho)) -
+                   diffusionScale * (lanes::sum(v.diffusion) + lanes::sum(vw.diffusion));
+        mAx[i] = k.mass * (lanes::sum(v.ax) + lanes::sum(vw.ax));
+        mAy[i] = k.mass * (lanes::sum(v.ay) + lanes::sum(vw.ay));
+        mAz[i] = k.mass * (lanes::sum(v.az) + lanes::sum(vw.az));
+        mDe[i] = k.mass * (0.5 * lanes::sum(v.de) + lanes::sum(vw.de));
     }
 
     // Loop over the walls: the same pair terms from the wall's side, so that the force on the

@@ -11,7 +11,14 @@
 //     with <1/rho>_ij = (1/rho_i + 1/rho_j)/2 (Monaghan's 1/rhobar to (drho/rho)^2, < 1e-3 in water),
 //     mu_ij = h v_ij . x_ij / (r^2 + 0.01 h^2),
 //   energy (only when the EOS needs it):
-//     de_i/dt  = m/2 sum_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) v_ij . x_ij F_ij.
+//     de_i/dt  = m/2 sum_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) v_ij . x_ij F_ij
+//              + m sum_w (p_i/rho_i^2 + p_w/rho_w^2) v_iw . x_iw F_iw   (wall particles w).
+//   A water pair's work is shared by its two particles; a wall pair's goes to the water particle
+//   alone, since the wall has no energy: the water's kinetic plus internal energy then changes by
+//   the wall's force times the wall's velocity only, zero at a wall at rest. (With the half for a
+//   wall pair too, half the compression work at a wall was lost, and a particle stopped at a wall
+//   and pushed off it again gained energy at each bounce: a spray particle trapped under the pick
+//   ran away to 4e6 m/s and the water's step to 1e-12 s.)
 // The pair forces are antisymmetric, so the water's momentum changes only by external forces, to
 // round-off.
 //
