@@ -90,6 +90,20 @@ TEST_CASE("validation/paper_table2.toml is the study's parameter set", "[sweep]"
     CHECK(modes == std::map<std::string, int>{{"JCP", 16}, {"JRP", 16}, {"JFP", 64}, {"JSP", 64}});
 }
 
+TEST_CASE("validation/distance_study.toml is the study's distance cases", "[sweep]") {
+    const SweepPlan plan = readSweepFile(std::string(JETPICK_SOURCE_DIR) + "/validation/distance_study.toml");
+    const auto points = sweepPoints(plan);
+    REQUIRE(points.size() == 8);
+    CHECK(points[0].values == std::vector<std::string>{"JFP", "2"});
+    CHECK(points[7].values == std::vector<std::string>{"JSP", "15"});
+    for (const auto& p : points) {
+        SceneDesc scene;
+        for (size_t i = 0; i < p.overrides.size(); ++i) applyOverride(scene, p.overrides[i], int(i) + 1);
+        CHECK(scene.jet.pressure == Approx(60e6));
+        CHECK(scene.pick.depth == Approx(5e-3));
+    }
+}
+
 TEST_CASE("a bad sweep file names the file, the line and the key", "[sweep]") {
     auto fails = [](const std::string& text, int line, const std::string& key) {
         try {
