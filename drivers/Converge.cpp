@@ -50,10 +50,6 @@ double summaryValue(const json& s, const Quantity& q) {
     return text.empty() ? std::nan("") : block[q.key].get<double>();
 }
 
-bool completedSummary(const json& s) {
-    return s.is_object() && s.value("status", "") == "completed";
-}
-
 struct Stats {
     double mean = std::nan(""), se = std::nan("");
     std::vector<double> values;
@@ -114,15 +110,7 @@ int convergeCommand(const ConvergeOptions& opt) {
         std::cerr << "jetpick: converge: --repeats: " << opt.repeats << " is not a repeat count (1..100)\n";
         return kBadInput;
     }
-    if (opt.jobs < 1 || opt.jobs > 256) {
-        std::cerr << "jetpick: converge: --jobs: " << opt.jobs << " is not a process count (1..256)\n";
-        return kBadInput;
-    }
-    if (opt.threads < 0 || opt.threads > 1024) {
-        std::cerr << "jetpick: converge: --threads: " << opt.threads
-                  << " is not a thread count (1..1024, 0 = all)\n";
-        return kBadInput;
-    }
+    if (!checkProcessCounts("converge", opt.jobs, opt.threads)) return kBadInput;
 
     std::vector<LadderRun> runs;
     std::map<std::string, SceneDesc> levelScene; // the scene at each level, at its own depth
@@ -223,7 +211,7 @@ int convergeCommand(const ConvergeOptions& opt) {
             const std::string name = fmt::format("{}-r{}", level, k + 1);
             const json& s = summaries[name];
             const json& alone = withJet ? summaries[name + "-alone"] : s;
-            if (!completedSummary(s) || !completedSummary(alone)) continue;
+            if (!summaryCompleted(s) || !summaryCompleted(alone)) continue;
             ++L.completed;
             wall.push_back(jsonBlock(s, "timing").value("wall_s", std::nan("")));
             if (withJet) wallAlone.push_back(jsonBlock(alone, "timing").value("wall_s", std::nan("")));

@@ -100,9 +100,25 @@ json readSummary(const std::string& path) {
     }
 }
 
+bool summaryCompleted(const json& summary) {
+    return summary.is_object() && summary.value("status", "") == "completed";
+}
+
 bool runCompleted(const std::string& dir) {
-    const json s = readSummary(dir + "/summary.json");
-    return s.is_object() && s.value("status", "") == "completed";
+    return summaryCompleted(readSummary(dir + "/summary.json"));
+}
+
+bool checkProcessCounts(const std::string& command, int jobs, int threads) {
+    if (jobs < 1 || jobs > 256) {
+        std::cerr << "jetpick: " << command << ": --jobs: " << jobs << " is not a process count (1..256)\n";
+        return false;
+    }
+    if (threads < 0 || threads > 1024) {
+        std::cerr << "jetpick: " << command << ": --threads: " << threads
+                  << " is not a thread count (1..1024, 0 = all)\n";
+        return false;
+    }
+    return true;
 }
 
 std::string jsonNumber(const json& j, const char* key) {

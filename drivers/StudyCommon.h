@@ -35,8 +35,15 @@ std::string selfExecutable();
 /// A run's summary.json, or null when it is missing or unreadable.
 json readSummary(const std::string& path);
 
+/// True when a summary says completed.
+bool summaryCompleted(const json& summary);
+
 /// True when DIR/summary.json says completed.
 bool runCompleted(const std::string& dir);
+
+/// Checks --jobs (1..256) and --threads (0..1024, 0 = all); prints the message, prefixed by
+/// `command`, and returns false when one is out of range.
+bool checkProcessCounts(const std::string& command, int jobs, int threads);
 
 /// `j[key]` as shortest round-trip text, or "" when it is not a number.
 std::string jsonNumber(const json& j, const char* key);

@@ -67,7 +67,7 @@ void writeResults(const std::string& out, const SweepPlan& plan, const std::vect
         summaries.push_back(readSummary(out + "/runs/" + r.name + "/summary.json"));
     auto meanFc = [&](size_t k) -> double {
         const json& s = summaries[k];
-        if (!s.is_object() || s.value("status", "") != "completed") return std::nan("");
+        if (!summaryCompleted(s)) return std::nan("");
         return s["force"].value("cutting_mean_N", std::nan(""));
     };
     for (size_t k = 0; k < runs.size(); ++k) {
@@ -125,15 +125,7 @@ int sweepCommand(const SweepOptions& opt) {
                 return kBadInput;
             }
         }
-        if (opt.jobs < 1 || opt.jobs > 256) {
-            std::cerr << "jetpick: --jobs: " << opt.jobs << " is not a process count (1..256)\n";
-            return kBadInput;
-        }
-        if (opt.threads < 0 || opt.threads > 1024) {
-            std::cerr << "jetpick: --threads: " << opt.threads
-                      << " is not a thread count (1..1024, 0 = all)\n";
-            return kBadInput;
-        }
+        if (!checkProcessCounts("sweep", opt.jobs, opt.threads)) return kBadInput;
         // The base scene, read once: its errors name its own file and line.
         const SceneDesc base = plan.baseScene.empty() ? SceneDesc{} : readSceneFile(plan.baseScene);
         const std::vector<SweepPoint> points = sweepPoints(plan);

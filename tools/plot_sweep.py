@@ -27,6 +27,14 @@ def num(row, key):
         return None
 
 
+def save(fig, folder, name, written):
+    """Lays out, writes and closes a figure, and notes its name."""
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, name), dpi=120)
+    plt.close(fig)
+    written.append(name)
+
+
 def main():
     sweep = sys.argv[1]
     with open(os.path.join(sweep, "results.csv")) as f:
@@ -53,10 +61,7 @@ def main():
             ax.set_xlabel("jet pressure (MPa)")
             ax.set_ylabel("decrease of mean Fc (%)")
             ax.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(sweep, "decrease_vs_pressure.png"), dpi=120)
-        plt.close(fig)
-        written.append("decrease_vs_pressure.png")
+        save(fig, sweep, "decrease_vs_pressure.png", written)
 
     dist = defaultdict(list)
     for r in jets:
@@ -75,10 +80,7 @@ def main():
         ax.set_xlabel("jet-to-tip distance l (mm)")
         ax.set_ylabel("decrease of mean Fc (%)")
         ax.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(sweep, "decrease_vs_distance.png"), dpi=120)
-        plt.close(fig)
-        written.append("decrease_vs_distance.png")
+        save(fig, sweep, "decrease_vs_distance.png", written)
 
     groups = defaultdict(list)
     for r in rows:
@@ -107,10 +109,7 @@ def main():
             ax.set_xlabel("spatial frequency (1/mm)")
             ax.set_ylabel("PSD of Fc (N² mm)")
             ax.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(sweep, "spectra.png"), dpi=120)
-        plt.close(fig)
-        written.append("spectra.png")
+        save(fig, sweep, "spectra.png", written)
     print("pictures: " + (", ".join(written) if written else "none (the sweep has no completed jet runs)"))
 
 
