@@ -44,6 +44,33 @@ TEST_CASE("the band covers the cut and its margin, clipped to the block", "[band
     CHECK(c.blockFace[4]);
 }
 
+TEST_CASE("the band grows to hold a cover box, on its own side, clipped to the block", "[band]") {
+    BandSpec s = smallCut();
+    s.coverLo = {-3e-3, 4e-3, -13e-3}; // beside the cut on +y, deeper than the margin
+    s.coverHi = {34.5e-3, 23e-3, 0.0}; // and past the end of the band
+    CutBand b = cutBand(s);
+    CHECK(b.lo.i == 0);
+    CHECK(b.hi.i == 35);
+    CHECK(b.lo.j == -10); // -y keeps the margin
+    CHECK(b.hi.j == 23);
+    CHECK(b.lo.k == -15); // the margin is deeper than the cover
+    CHECK_FALSE(b.blockFace[2]);
+    CHECK_FALSE(b.blockFace[3]);
+    // A cover beyond the block's side is clipped to it, and that side becomes a block face.
+    s.blockWidth = 40e-3;
+    b = cutBand(s);
+    CHECK(b.hi.j == 20);
+    CHECK(b.blockFace[3]);
+    CHECK_FALSE(b.blockFace[2]);
+    // An empty cover changes nothing.
+    s = smallCut();
+    s.coverLo = {0.0, 0.0, 0.0};
+    s.coverHi = {50e-3, 0.0, 0.0};
+    b = cutBand(s);
+    CHECK(b.hi.i == 30);
+    CHECK(b.hi.j == 10);
+}
+
 TEST_CASE("absorbing band: dashpots sum to the Lysmer impedance of each truncation face", "[band]") {
     const CutBand b = cutBand(smallCut());
     RockDesc rockDesc;

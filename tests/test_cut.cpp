@@ -187,3 +187,34 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     }
     CHECK(same.jet()->waterSteps() > 2 * same.rock().step); // several water steps per rock step
 }
+
+TEST_CASE("a jet beside or ahead of the cut lands on rock: the band and window hold its water",
+          "[cut][jet]") {
+    SceneDesc s;
+    s.pick.depth = 4e-3;
+    s.pick.travel = 1e-3;
+    s.rock.voxelSize = 1e-3;
+    s.rock.bandDepths = 2.0; // a margin of 8 mm: the jets below aim past it
+    s.water.particleSpacing = 0.5e-3;
+    s.jet.standoff = 2e-3;
+    for (const std::string mode : {"JSP", "JFP"}) {
+        SceneDesc wet = s;
+        wet.jet.mode = mode;
+        wet.jet.distance = 15e-3;
+        const JetLayout layout = jetLayout(wet);
+        const double h = wet.rock.voxelSize;
+        CutSimulation cut(wet);
+        // The band holds the water's region around the aim point beside the cut ...
+        const CutBand& b = cut.band();
+        CHECK(b.hi.j * h >= layout.aim[1] + kJetRegion - 1e-9);
+        CHECK(b.lo.j * h <= -s.rock.bandDepths * s.pick.depth + 1e-9); // the other side keeps its margin
+        CHECK(b.lo.j * h >= -s.rock.bandDepths * s.pick.depth - h);
+        // ... and the window the region ahead of the tip.
+        CHECK(cut.windowAhead() >= layout.aim[0] + kJetRegion - 1e-12);
+        while (!cut.done()) cut.step();
+        double pushed = 0;
+        for (const ForceSample& f : cut.history()) pushed = std::min(pushed, f.jetFz);
+        INFO(mode << " at l = 15 mm: the jet's push on the rock " << pushed << " N");
+        CHECK(pushed < -10.0);
+    }
+}

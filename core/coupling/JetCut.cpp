@@ -15,8 +15,6 @@ Vec3 plus(const Vec3& a, const Vec3& b) {
     return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
 }
 
-/// Half-size of the region around the aim point where the water lives and the rock is its wall.
-constexpr double kRegion = 8e-3;
 /// How far the region reaches behind the tip or the aim point, whichever is farther back: the
 /// water behind it runs off along the cut groove, where the pick no longer cuts.
 constexpr double kBehind = 4e-3;
@@ -63,12 +61,11 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     });
 }
 
-Box JetCut::waterRegion() const {
-    const Vec3& aim = mLayout.aim;
-    const Vec3& exit = mLayout.exit;
-    const double d = mScene.pick.depth;
-    return {{std::min(aim[0], 0.0) - kBehind, aim[1] - kRegion, -kRegion},
-            {std::max(aim[0], exit[0]) + kRegion, aim[1] + kRegion, std::max(exit[2], d) + 2e-3}};
+Box jetWaterRegion(const JetLayout& layout, double d) {
+    const Vec3& aim = layout.aim;
+    const Vec3& exit = layout.exit;
+    return {{std::min(aim[0], 0.0) - kBehind, aim[1] - kJetRegion, -kJetRegion},
+            {std::max(aim[0], exit[0]) + kJetRegion, aim[1] + kJetRegion, std::max(exit[2], d) + 2e-3}};
 }
 
 void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {

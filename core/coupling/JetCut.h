@@ -43,6 +43,14 @@ struct JetStepReport {
     size_t particles = 0, waterSteps = 0;
 };
 
+/// The box where the jet's water lives, relative to the tip, for a cut of depth `depth`: the water
+/// outside it is removed, and the rock inside it is the water's wall. It holds the impact point with
+/// `kJetRegion` all round, the nozzle, and the groove behind the tip.
+Box jetWaterRegion(const JetLayout& layout, double depth);
+
+/// Half-size of the water's region around the aim point, m.
+constexpr double kJetRegion = 8e-3;
+
 class JetCut {
   public:
     /// For the scene's jet (mode != "none") on a pick whose tip starts at `tip`.
@@ -88,8 +96,7 @@ class JetCut {
     void rebuildWall(const RockModel& rock, const Vec3& tip);
     /// The message of a collapsed water step: the step, the fastest particle, where it is.
     std::string collapseReport() const;
-    /// The box where the water lives, relative to the tip: water outside it is removed.
-    Box waterRegion() const;
+    Box waterRegion() const { return jetWaterRegion(mLayout, mScene.pick.depth); }
 
     SceneDesc mScene;
     JetLayout mLayout;

@@ -14,14 +14,23 @@ CutBand cutBand(const BandSpec& s) {
     CutBand b;
     const int blockX = cellsIn(s.blockLength), halfY = cellsIn(0.5 * s.blockWidth),
               blockZ = cellsIn(s.blockHeight);
-    const int wantX = static_cast<int>(std::ceil((s.travel + margin) / h - 1e-9));
-    const int wantY = static_cast<int>(std::ceil(margin / h - 1e-9));
-    const int wantZ = static_cast<int>(std::ceil((s.depth + margin) / h - 1e-9));
-    b.lo = {0, -std::min(wantY, halfY), -std::min(wantZ, blockZ)};
-    b.hi = {std::min(wantX, blockX), std::min(wantY, halfY), 0};
+    const auto above = [h](double x) { return static_cast<int>(std::ceil(x / h - 1e-9)); };
+    int wantX = above(s.travel + margin), wantLoY = above(margin), wantHiY = wantLoY;
+    int wantZ = above(s.depth + margin);
+    const bool cover =
+        s.coverHi[0] > s.coverLo[0] && s.coverHi[1] > s.coverLo[1] && s.coverHi[2] > s.coverLo[2];
+    if (cover) {
+        wantX = std::max(wantX, above(s.coverHi[0]));
+        wantLoY = std::max(wantLoY, above(-s.coverLo[1]));
+        wantHiY = std::max(wantHiY, above(s.coverHi[1]));
+        wantZ = std::max(wantZ, above(-s.coverLo[2]));
+    }
+    b.lo = {0, -std::min(wantLoY, halfY), -std::min(wantZ, blockZ)};
+    b.hi = {std::min(wantX, blockX), std::min(wantHiY, halfY), 0};
     b.blockFace[0] = true; // the pick enters through the block's end face
     b.blockFace[1] = wantX >= blockX;
-    b.blockFace[2] = b.blockFace[3] = wantY >= halfY;
+    b.blockFace[2] = wantLoY >= halfY;
+    b.blockFace[3] = wantHiY >= halfY;
     b.blockFace[4] = wantZ >= blockZ;
     b.blockFace[5] = true;
     return b;

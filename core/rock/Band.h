@@ -9,6 +9,7 @@
 
 #include "rock/RockModel.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ struct BandSpec {
     double blockLength = 0.580; ///< m
     double blockWidth = 0.400;  ///< m
     double blockHeight = 0.200; ///< m
+    /// A box (m, in the band's frame) the band must cover as well, clipped to the block: where a
+    /// jet's water reaches the rock beside, ahead of or below the cut's margin. Unused unless
+    /// coverHi > coverLo along every axis.
+    std::array<double, 3> coverLo{}, coverHi{};
 };
 
 /// Cell index box [lo, hi) and which of its faces are real block faces.
@@ -33,7 +38,8 @@ struct CutBand {
 };
 
 /// The band for a cut: x from the entry face to the end of the cut plus the margin, |y| up to the
-/// margin, z from the surface down to the cut depth plus the margin; all clipped to the block.
+/// margin, z from the surface down to the cut depth plus the margin, grown to hold the spec's cover
+/// box; all clipped to the block.
 CutBand cutBand(const BandSpec& spec);
 
 /// The cells of the band.

@@ -31,6 +31,48 @@ PickShape pickShapeFromScene(const PickDesc& p) {
     return s;
 }
 
+namespace {
+
+/// The cut's band and the window's reach around the tip: the band is the cut with its margin, grown
+/// to hold the jet's water region along the whole cut (a jet beside or ahead of the pick lands on
+/// rock, not outside the band); the window reaches from the pick's rear to its nose by the scene's
+/// depths, and at least over the water region.
+struct CutExtent {
+    BandSpec band;
+    double startX = 0, behind = 0, ahead = 0;
+};
+
+CutExtent cutExtent(const SceneDesc& s, const PickGeometry& geometry) {
+    const RockDesc& r = s.rock;
+    const PickDesc& p = s.pick;
+    const double h = r.voxelSize, d = p.depth;
+    CutExtent e;
+    e.band.voxel = h;
+    e.band.depth = d;
+    e.band.travel = p.travel;
+    e.band.bandDepths = r.bandDepths;
+    e.band.blockLength = r.blockLength;
+    e.band.blockWidth = r.blockWidth;
+    e.band.blockHeight = r.blockHeight;
+    // The nose's front (tip + R along x at the nose centre height) starts two cells off the face.
+    e.startX = -(p.noseRadius + 2.0 * h);
+    Vec3 lo, hi;
+    geometry.boxBelow(d + 2.0 * h, 0.0, lo, hi);
+    e.behind = -lo[0] + p.windowBehind * d;
+    e.ahead = hi[0] + p.windowAhead * d;
+    if (s.jet.mode != "none") {
+        const Box w = jetWaterRegion(jetLayout(s), d);
+        e.behind = std::max(e.behind, -w.lo[0]);
+        e.ahead = std::max(e.ahead, w.hi[0]);
+        // The tip at z = -d moves from startX to startX + travel.
+        e.band.coverLo = {e.startX + w.lo[0], w.lo[1], w.lo[2] - d};
+        e.band.coverHi = {e.startX + p.travel + w.hi[0], w.hi[1], 0.0};
+    }
+    return e;
+}
+
+} // namespace
+
 SceneProblem cutSceneProblem(const SceneDesc& s) {
     const double h = s.rock.voxelSize, d = s.pick.depth;
     if (d < 2.0 * h)
@@ -54,15 +96,17 @@ SceneProblem cutSceneProblem(const SceneDesc& s) {
         if (s.water.particleSpacing > s.jet.radius)
             return {"water.particle_spacing_mm", "the particle spacing must not exceed the jet radius"};
     }
-    const double margin = s.rock.bandDepths * d;
-    const double window = (s.pick.windowAhead + s.pick.windowBehind + 4.0) * d;
-    const double cells = window * 2.0 * margin * (d + margin) / (h * h * h);
-    if (cells > 5.0e7) return {"rock.voxel_mm", "the cut's active window would need more than 5e7 cells"};
+    std::unique_ptr<PickGeometry> geometry;
     try {
-        PickGeometry g(pickShapeFromScene(s.pick));
+        geometry = std::make_unique<PickGeometry>(pickShapeFromScene(s.pick));
     } catch (const std::invalid_argument& e) {
         return {"pick.carbide_diameter_mm", e.what()};
     }
+    const CutExtent e = cutExtent(s, *geometry);
+    const CutBand b = cutBand(e.band);
+    const double cells =
+        std::ceil((e.ahead + e.behind) / h) * double(b.hi.j - b.lo.j) * double(b.hi.k - b.lo.k);
+    if (cells > 5.0e7) return {"rock.voxel_mm", "the cut's active window would need more than 5e7 cells"};
     return {};
 }
 
@@ -76,27 +120,14 @@ const SceneDesc& checkedCut(const SceneDesc& s) {
 
 CutSimulation::CutSimulation(const SceneDesc& scene)
     : mScene(checkedCut(scene)), mGeometry(pickShapeFromScene(scene.pick)) {
-    const RockDesc& r = scene.rock;
     const PickDesc& p = scene.pick;
-    const double h = r.voxelSize, d = p.depth;
-    BandSpec spec;
-    spec.voxel = h;
-    spec.depth = d;
-    spec.travel = p.travel;
-    spec.bandDepths = r.bandDepths;
-    spec.blockLength = r.blockLength;
-    spec.blockWidth = r.blockWidth;
-    spec.blockHeight = r.blockHeight;
-    mBand = cutBand(spec);
-
+    const CutExtent e = cutExtent(scene, mGeometry);
+    mBand = cutBand(e.band);
     mSpeed = p.speed * p.speedUp;
-    // The nose's front (tip + R along x at the nose centre height) starts two cells off the face.
-    mStartX = -(p.noseRadius + 2.0 * h);
-    mEntryTravel = 2.0 * h;
-    Vec3 lo, hi;
-    mGeometry.boxBelow(d + 2.0 * h, 0.0, lo, hi);
-    mBehind = -lo[0] + p.windowBehind * d;
-    mAhead = hi[0] + p.windowAhead * d;
+    mStartX = e.startX;
+    mEntryTravel = 2.0 * scene.rock.voxelSize;
+    mBehind = e.behind;
+    mAhead = e.ahead;
     buildWindow(true);
     if (scene.jet.mode != "none") mJet = std::make_unique<JetCut>(mScene, tip());
 }

@@ -90,6 +90,8 @@ class CutSimulation {
     /// Sum over steps of the active cells: the work the rock kernel did.
     double elementSteps() const { return mElementSteps; }
     const CutBand& band() const { return mBand; }
+    /// How far the active window reaches ahead of the tip, m.
+    double windowAhead() const { return mAhead; }
     size_t contactCandidates() const { return mContact->candidates(); }
     /// The water jet, or null for jet.mode = "none" (no particle is ever made then).
     const JetCut* jet() const { return mJet.get(); }
