@@ -6,6 +6,7 @@
 //   jetpick run scene.toml --set rock.voxel_mm=1 --threads 2 --quiet
 //   jetpick verify                                # every verification case
 //   jetpick verify ucs wave --json
+//   jetpick verify --stability                    # the stiff and extreme cases, at the fast preset
 //   jetpick bench --json
 //   jetpick sweep study.toml --out runs/study --fidelity fast --jobs 2
 //   jetpick converge --set pick.travel_mm=40 --levels coarse,fast,standard --repeats 3 --out runs/conv
@@ -317,7 +318,20 @@ int runCommand(const RunOptions& opt) {
 // ---------------------------------------------------------------------------------------------
 // jetpick verify
 
-int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson,
+/// One line of `jetpick verify`'s table: measured against expected, or for a stiff or extreme case
+/// its outcome, energy balance and smallest step.
+std::string checkLine(const CheckResult& c) {
+    const char* verdict = c.passed ? "PASS" : "FAIL";
+    if (c.status.empty())
+        return fmt::format("{:<22} {:>13.6g} {:<6} expected {:>11.6g} +- {:<9.3g} {}  ({:.1f} s) {}\n",
+                           c.name, c.measured, c.unit, c.expected, c.tolerance, verdict, c.wallSeconds,
+                           c.detail);
+    const std::string dt = c.status == "completed" ? fmt::format("{:.3g} s", c.smallestDt) : std::string("-");
+    return fmt::format("{:<26} {:<9} balance {:>9.3g} (<= {:g})  smallest dt {:<10} {}  ({:.1f} s) {}\n",
+                       c.name, c.status, c.measured, c.tolerance, dt, verdict, c.wallSeconds, c.detail);
+}
+
+int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson, bool stability,
                   const std::vector<std::string>& overrides, int threads) {
     const auto cases = verificationCases();
     if (list) {
@@ -328,6 +342,8 @@ int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson,
     if (!loadScene("", overrides, scene)) return kBadInput;
     if (!setThreads(threads)) return kBadInput;
     std::vector<std::string> todo = names;
+    const std::vector<std::string> stable = stabilityCases();
+    if (todo.empty() && stability) todo = stable;
     if (todo.empty())
         for (const auto& c : cases) todo.push_back(c.name);
     for (const auto& n : todo) {
@@ -337,6 +353,12 @@ int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson,
             std::cerr << "jetpick: verify: unknown case '" << n << "'; 'jetpick verify --list' lists them\n";
             return kBadInput;
         }
+        if (stability && std::find(stable.begin(), stable.end(), n) == stable.end()) {
+            std::cerr
+                << "jetpick: verify: --stability: '" << n
+                << "' is not a stiff or extreme case (stability-*); 'jetpick verify --list' lists them\n";
+            return kBadInput;
+        }
     }
     std::vector<CheckResult> results;
     try {
@@ -344,13 +366,7 @@ int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson,
             auto r = runVerification(n, scene);
             results.insert(results.end(), r.begin(), r.end());
             if (!asJson)
-                for (const auto& c : r)
-                    std::cout
-                        << fmt::format(
-                               "{:<22} {:>13.6g} {:<6} expected {:>11.6g} +- {:<9.3g} {}  ({:.1f} s) {}\n",
-                               c.name, c.measured, c.unit, c.expected, c.tolerance,
-                               c.passed ? "PASS" : "FAIL", c.wallSeconds, c.detail)
-                        << std::flush;
+                for (const auto& c : r) std::cout << checkLine(c) << std::flush;
         }
     } catch (const NumericalError& e) {
         std::cerr << fmt::format("jetpick: verify: numerical failure at step {}, time {:.6g} s: {}\n", e.step,
@@ -369,6 +385,10 @@ int verifyCommand(const std::vector<std::string>& names, bool list, bool asJson,
                        {"passed", c.passed},
                        {"detail", c.detail},
                        {"wall_s", c.wallSeconds}});
+        if (!c.status.empty()) {
+            arr.back()["status"] = c.status;
+            arr.back()["smallest_dt_s"] = c.smallestDt;
+        }
     }
     if (asJson)
         std::cout << arr.dump(2) << "\n";
@@ -597,12 +617,14 @@ int main(int argc, char** argv) {
                        "resolution preset from the depth: coarse, fast, standard or fine (under --set)");
 
     std::vector<std::string> verifyNames, verifyOverrides;
-    bool verifyList = false, verifyJson = false;
+    bool verifyList = false, verifyJson = false, verifyStability = false;
     int verifyThreads = 0;
     auto* verifyCmd = app.add_subcommand("verify", "run the built-in verification cases");
     verifyCmd->add_option("names", verifyNames, "cases to run (default: all)");
     verifyCmd->add_flag("--list", verifyList, "list the cases");
     verifyCmd->add_flag("--json", verifyJson, "print a JSON array");
+    verifyCmd->add_flag("--stability", verifyStability,
+                        "run the stiff and extreme cases (stability-*, or those named) at the fast preset");
     verifyCmd->add_option("--set", verifyOverrides, "override a scene key for the cases")->take_all();
     verifyCmd->add_option("--threads", verifyThreads, "OpenMP threads (0: all)");
 
@@ -687,7 +709,8 @@ int main(int argc, char** argv) {
             return runCommand(run);
         }
         if (verifyCmd->parsed())
-            return verifyCommand(verifyNames, verifyList, verifyJson, verifyOverrides, verifyThreads);
+            return verifyCommand(verifyNames, verifyList, verifyJson, verifyStability, verifyOverrides,
+                                 verifyThreads);
         if (benchCmd->parsed()) return benchCommand(benchJson, benchThreads, benchSize, benchSteps);
         if (sweepCmd->parsed()) return sweepCommand(sweep);
         if (spectrumCmd->parsed()) return spectrumCommand(spec);

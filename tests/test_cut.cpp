@@ -1,6 +1,7 @@
 // The linear cut: contact forces, momentum, energy, the moving window.
 #include "rock/Band.h"
 #include "sim/Cut.h"
+#include "sim/Specimen.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -66,6 +67,18 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     // The pick pushed forward and down: the rock moves that way.
     CHECK(impulse[0] > 0);
     CHECK(impulse[2] < 0);
+}
+
+TEST_CASE("the contact penalty is never stiffer than the carbide", "[cut][contact]") {
+    RockDesc desc;
+    desc.voxelSize = 1e-3;
+    auto rock = buildRockModel(boxCells({0, 0, -2}, {2, 2, 0}), rockMaterialFromScene(desc, 1e-3),
+                               rockDynamicsFromScene(desc));
+    const double m = rock->material.pWaveModulus, h = 1e-3, carbide = 600e9;
+    CHECK(contactStiffness(*rock, 1.0, carbide) == Approx(0.1 * m * h).epsilon(1e-12));
+    CHECK(contactStiffness(*rock, 100.0, carbide) == Approx(10.0 * m * h).epsilon(1e-12)); // below E h
+    CHECK(contactStiffness(*rock, 1e4, carbide) == Approx(carbide * h).epsilon(1e-12));    // capped
+    CHECK(contactStiffness(*rock, 1e4) == Approx(1e3 * m * h).epsilon(1e-12));             // no cap given
 }
 
 TEST_CASE("a short cut: forces, groove, energy, moving window, threads", "[cut]") {

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -39,8 +40,29 @@ TEST_CASE("the water EOS and water hammer verifications pass", "[verify][sph]") 
     checkCases({"gruneisen", "water-hammer"});
 }
 
-TEST_CASE("stiff and extreme pick cases complete or are refused (quick subset)", "[verify][stability]") {
-    checkCases({"stability-pick-penalty100", "stability-pick-depth0.5", "stability-pick-phi60"});
+TEST_CASE("jetpick verify --stability: the quick subset completes, NaN-free, within the energy balance",
+          "[verify][stability][cli]") {
+    // The stiff and extreme cases of DESIGN §7 report their outcome, energy balance and smallest step.
+    const std::string out =
+        capture(std::string(JETPICK_BINARY) +
+                " verify --stability stability-pick-depth0.5 stability-pick-phi60 --json");
+    const auto arr = nlohmann::json::parse(out);
+    REQUIRE(arr.size() == 2);
+    for (const auto& r : arr) {
+        INFO(r.dump());
+        CHECK(r["status"] == "completed");
+        CHECK(r["passed"] == true);
+        CHECK(r["measured"].get<double>() < 0.05); // the energy balance error
+        CHECK(r["smallest_dt_s"].get<double>() > 0.0);
+    }
+    // --stability takes only stiff and extreme cases.
+    CHECK(std::system((std::string(JETPICK_BINARY) + " verify --stability patch > /dev/null 2>&1").c_str()) ==
+          2 * 256);
+    // The full --stability list is every stability-* case.
+    size_t listed = 0;
+    for (const auto& c : verificationCases()) listed += c.name.rfind("stability-", 0) == 0;
+    CHECK(stabilityCases().size() == listed);
+    CHECK(listed == 12);
 }
 
 TEST_CASE("every verification case passes, pick-evans and all stability cases included", "[verify][slow]") {

@@ -5,8 +5,9 @@
 
 namespace jetpick {
 
-double contactStiffness(const RockModel& rock, double scale) {
-    return scale * 0.1 * rock.material.pWaveModulus * rock.dynamics.voxel;
+double contactStiffness(const RockModel& rock, double scale, double pickModulus) {
+    const double h = rock.dynamics.voxel, k = scale * 0.1 * rock.material.pWaveModulus * h;
+    return pickModulus > 0.0 ? std::min(k, pickModulus * h) : k;
 }
 
 double contactTimeStepFactor(const RockModel& rock, double k) {

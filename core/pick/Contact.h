@@ -23,8 +23,10 @@
 namespace jetpick {
 
 /// Penalty stiffness for the rock: scale * 0.1 * (lambda + 2 G) * h (about a tenth of the stiffness
-/// a cell offers a corner node), N/m.
-double contactStiffness(const RockModel& rock, double scale);
+/// a cell offers a corner node), N/m, and never stiffer than the carbide itself, pickModulus * h
+/// (a carbide cube of one cell's edge; no cap when pickModulus is 0). At the study's rock and
+/// carbide the cap bites from scale 170: "the pick's modulus taken at face value".
+double contactStiffness(const RockModel& rock, double scale, double pickModulus = 0.0);
 
 /// Factor (<= 1) that keeps the rock's time step stable with a penalty spring of stiffness k on a
 /// node of one cell's share of mass: omega^2 = omega_rock^2 + k / m_node.

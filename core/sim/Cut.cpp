@@ -198,7 +198,7 @@ void CutSimulation::buildWindow(bool first) {
         mRock->energy.springs += stored;
         mRock->energy.frozen -= stored;
     }
-    const double k = contactStiffness(*mRock, mScene.pick.penaltyScale);
+    const double k = contactStiffness(*mRock, mScene.pick.penaltyScale, mScene.pick.youngsModulus);
     mRock->dt *= contactTimeStepFactor(*mRock, k);
     if (!mContact) mContact = std::make_unique<PickContact>(mGeometry, k, mScene.pick.friction);
     mRefreshEvery = std::max<size_t>(1, static_cast<size_t>(0.25 * h / (mSpeed * mRock->dt)));

@@ -97,7 +97,8 @@ std::vector<ParamSpec> buildTable() {
         real("pick.density", "kg/m^3", 1.0, 100.0, 30000.0, incl, M(pick.density),
              "cemented carbide density"),
         real("pick.youngs_modulus_GPa", "GPa", GPa, 1.0, 2000.0, incl, M(pick.youngsModulus),
-             "carbide Young's modulus (the pick is rigid; used for the contact stiffness bound)"),
+             "carbide Young's modulus (the pick is rigid; the contact penalty is never stiffer than this "
+             "times the cell size)"),
         real("pick.poisson_ratio", "-", 1.0, 0.0, 0.45, incl, M(pick.poissonRatio), "carbide Poisson ratio"),
         real("pick.depth_mm", "mm", mm, 0.0, 100.0, excl, M(pick.depth), "cutting depth d"),
         real("pick.travel_mm", "mm", mm, 0.0, 2000.0, excl, M(pick.travel), "length of the cut"),

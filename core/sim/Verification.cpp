@@ -3,6 +3,7 @@
 #include "analysis/CutAnalysis.h"
 #include "rock/RockModel.h"
 #include "sim/Cut.h"
+#include "sim/Fidelity.h"
 #include "sim/JetPlate.h"
 #include "sim/Specimen.h"
 #include "sph/Eos.h"
@@ -308,48 +309,50 @@ std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
     return out;
 }
 
-/// The stiff and extreme pick cases: a short cut at d = 4 mm with voxel d / 4 (d / 8 for the halved
-/// voxel), changed one way each. Each must complete without NaN with the energy balance within 5 %,
-/// or be refused up front with a reason.
+/// The stiff and extreme cases of DESIGN §7: a short cut (two depths long) at d = 4 mm, or at the
+/// case's own depth, on the `fast` preset for that depth, then changed one way each. Each must
+/// complete without NaN (a NaN stops the run with a NumericalError) with the energy balance within
+/// 5 %, or be refused up front with a reason.
 struct StabilityCase {
     const char* name;
     const char* what;
+    double depth; ///< cutting depth, m
     void (*apply)(SceneDesc&);
 };
+constexpr double kStabilityDepth = 4e-3;
 const StabilityCase kPickStability[] = {
-    {"stability-pick-penalty100", "contact penalty stiffness x 100",
+    {"stability-pick-modulus", "contact as stiff as the carbide (pick modulus at face value, E h)",
+     kStabilityDepth, [](SceneDesc& s) { s.pick.penaltyScale = 1e4; }},
+    {"stability-pick-penalty100", "contact penalty stiffness x 100", kStabilityDepth,
      [](SceneDesc& s) { s.pick.penaltyScale *= 100; }},
-    {"stability-pick-stiff-rock", "rock Young's modulus x 10",
+    {"stability-pick-stiff-rock", "rock Young's modulus x 10", kStabilityDepth,
      [](SceneDesc& s) { s.rock.youngsModulus *= 10; }},
-    {"stability-pick-soft-rock", "rock Young's modulus / 10",
+    {"stability-pick-soft-rock", "rock Young's modulus / 10", kStabilityDepth,
      [](SceneDesc& s) { s.rock.youngsModulus /= 10; }},
-    {"stability-pick-depth0.5", "cutting depth 0.5 mm",
-     [](SceneDesc& s) {
-         s.pick.depth = 0.5e-3;
-         s.pick.travel = 2.0 * s.pick.depth;
-         s.rock.voxelSize = s.pick.depth / 4;
-     }},
-    {"stability-pick-depth40", "cutting depth 40 mm",
-     [](SceneDesc& s) {
-         s.pick.depth = 40e-3;
-         s.pick.travel = 2.0 * s.pick.depth;
-         s.rock.voxelSize = s.pick.depth / 4;
-     }},
-    {"stability-pick-phi0", "friction angle 0 deg", [](SceneDesc& s) { s.rock.frictionAngle = 0; }},
-    {"stability-pick-phi60", "friction angle 60 deg", [](SceneDesc& s) { s.rock.frictionAngle = 60; }},
-    {"stability-pick-voxel-half", "voxel size halved (d / 8)", [](SceneDesc& s) { s.rock.voxelSize /= 2; }},
+    {"stability-pick-depth0.5", "cutting depth 0.5 mm", 0.5e-3, [](SceneDesc&) {}},
+    {"stability-pick-depth40", "cutting depth 40 mm", 40e-3, [](SceneDesc&) {}},
+    {"stability-pick-phi0", "friction angle 0 deg", kStabilityDepth,
+     [](SceneDesc& s) { s.rock.frictionAngle = 0; }},
+    {"stability-pick-phi60", "friction angle 60 deg", kStabilityDepth,
+     [](SceneDesc& s) { s.rock.frictionAngle = 60; }},
+    {"stability-pick-voxel-half", "voxel size halved (d / 16)", kStabilityDepth,
+     [](SceneDesc& s) { s.rock.voxelSize /= 2; }},
 };
 
-/// On the jet base case: JCP at 40 MPa on the pick cases' 4 mm cut, water spacing 0.25 mm.
+/// On the jet base case: JCP at 40 MPa on the pick cases' cut.
 const StabilityCase kJetStability[] = {
-    {"stability-jet-300MPa", "jet pressure 300 MPa (v = 774 m/s)",
+    {"stability-jet-300MPa", "jet pressure 300 MPa (v = 774 m/s)", kStabilityDepth,
      [](SceneDesc& s) { s.jet.pressure = 300e6; }},
-    {"stability-jet-distance0", "JFP at distance 0 (the jet grazing the rake face)",
+    {"stability-jet-distance0", "JFP at distance 0 (the jet grazing the rake face)", kStabilityDepth,
      [](SceneDesc& s) {
          s.jet.mode = "JFP";
          s.jet.distance = 0.0;
      }},
-    {"stability-jet-voxel-half", "voxel size halved (0.5 mm)", [](SceneDesc& s) { s.rock.voxelSize /= 2; }},
+    {"stability-jet-voxel-half", "voxel size halved (d / 16, the water at its third)", kStabilityDepth,
+     [](SceneDesc& s) {
+         s.rock.voxelSize /= 2;
+         s.water.particleSpacing = std::min(s.water.particleSpacing, s.rock.voxelSize / 3.0);
+     }},
 };
 
 const StabilityCase* findStability(const std::string& name) {
@@ -366,37 +369,47 @@ bool isJetCase(const StabilityCase& c) {
     return false;
 }
 
-std::vector<CheckResult> verifyPickStability(const SceneDesc& base, const StabilityCase& c) {
+std::vector<CheckResult> verifyStability(const SceneDesc& base, const StabilityCase& c) {
     SceneDesc s = base;
     s.type = "cut";
     s.jet.mode = "none";
-    s.pick.depth = 4e-3;
-    s.pick.travel = 8e-3;
-    s.rock.voxelSize = 1e-3;
     if (isJetCase(c)) {
         s.jet.mode = "JCP";
         s.jet.pressure = 40e6;
-        s.water.particleSpacing = 0.25e-3;
     }
+    s.pick.depth = c.depth;
+    s.pick.travel = 2.0 * c.depth;
+    applyFidelity(s, "fast");
     c.apply(s);
+    CheckResult r;
     CutOutcome o;
     try {
         o = runCutCase(s);
     } catch (const NumericalError& e) {
-        return {check(c.name, 1.0, 0.0, 0.05, "-",
-                      std::string(c.what) + ": numerical failure at step " + std::to_string(e.step) + ": " +
-                          e.what())};
-    }
-    if (!o.completed) {
-        CheckResult r =
-            check(c.name, 0.0, 0.0, 0.05, "-", std::string(c.what) + ": refused up front: " + o.refused);
+        r = check(c.name, 1.0, 0.0, 0.05, "-",
+                  std::string(c.what) + ": numerical failure at step " + std::to_string(e.step) + ": " +
+                      e.what());
+        r.status = "failed";
         return {r};
     }
-    char detail[256];
-    std::snprintf(detail, sizeof detail,
-                  "%s: completed, energy balance error; smallest dt %.3g s, Fc mean %.0f N", c.what,
-                  o.smallestDt, o.mean);
-    return {check(c.name, o.balance, 0.0, 0.05, "-", detail)};
+    if (!o.completed) {
+        r = check(c.name, 0.0, 0.0, 0.05, "-", std::string(c.what) + ": refused up front: " + o.refused);
+        r.status = "refused";
+        return {r};
+    }
+    char water[64] = "";
+    if (s.jet.mode != "none")
+        std::snprintf(water, sizeof water, ", water %.3g mm", s.water.particleSpacing * 1e3);
+    char detail[320];
+    std::snprintf(
+        detail, sizeof detail,
+        "%s: completed, no NaN, energy balance error (measured); smallest dt %.3g s, Fc mean %.0f N "
+        "(voxel %.3g mm%s)",
+        c.what, o.smallestDt, o.mean, s.rock.voxelSize * 1e3, water);
+    r = check(c.name, o.balance, 0.0, 0.05, "-", detail);
+    r.status = "completed";
+    r.smallestDt = o.smallestDt;
+    return {r};
 }
 
 /// The water's Grueneisen EOS: (1) the implementation against the LS-DYNA formula written out
@@ -547,6 +560,13 @@ std::vector<VerificationCase> verificationCases() {
     return cases;
 }
 
+std::vector<std::string> stabilityCases() {
+    std::vector<std::string> names;
+    for (const auto& c : kPickStability) names.push_back(c.name);
+    for (const auto& c : kJetStability) names.push_back(c.name);
+    return names;
+}
+
 std::vector<CheckResult> runVerification(const std::string& name, const SceneDesc& scene) {
     const auto start = Clock::now();
     std::vector<CheckResult> out;
@@ -569,7 +589,7 @@ std::vector<CheckResult> runVerification(const std::string& name, const SceneDes
     else if (name == "pick-evans")
         out = verifyPickEvans(scene);
     else if (const StabilityCase* c = findStability(name))
-        out = verifyPickStability(scene, *c);
+        out = verifyStability(scene, *c);
     else
         throw std::invalid_argument("unknown verification case '" + name + "'");
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();

@@ -18,6 +18,10 @@ struct CheckResult {
     bool passed = false;
     std::string detail; ///< what was measured and how, one line
     double wallSeconds = 0;
+    /// The stiff and extreme cases (`stability-*`): "completed", "refused" (with the reason in
+    /// `detail`) or "failed" (a numerical failure); empty for the other checks.
+    std::string status;
+    double smallestDt = 0; ///< smallest rock time step of a completed stability case, s
 };
 
 struct VerificationCase {
@@ -27,6 +31,9 @@ struct VerificationCase {
 
 /// The cases `jetpick verify` knows, in the order they run.
 std::vector<VerificationCase> verificationCases();
+
+/// The stiff and extreme cases of DESIGN §7 (`jetpick verify --stability`), in the order they run.
+std::vector<std::string> stabilityCases();
 
 /// Runs one case on the rock of `scene` (the study's defaults unless overridden). Throws
 /// std::invalid_argument for an unknown name.
