@@ -25,7 +25,7 @@ namespace jetpick {
 /// Penalty stiffness for the rock: scale * 0.1 * (lambda + 2 G) * h (about a tenth of the stiffness
 /// a cell offers a corner node), N/m, and never stiffer than the carbide itself, pickModulus * h
 /// (a carbide cube of one cell's edge; no cap when pickModulus is 0). At the study's rock and
-/// carbide the cap bites from scale 170: "the pick's modulus taken at face value".
+/// carbide the cap bites from scale 166: "the pick's modulus taken at face value".
 double contactStiffness(const RockModel& rock, double scale, double pickModulus = 0.0);
 
 /// Factor (<= 1) that keeps the rock's time step stable with a penalty spring of stiffness k on a
