@@ -348,10 +348,10 @@ const StabilityCase kJetStability[] = {
          s.jet.mode = "JFP";
          s.jet.distance = 0.0;
      }},
-    {"stability-jet-voxel-half", "voxel size halved (d / 16, the water at its third)", kStabilityDepth,
+    {"stability-jet-voxel-half", "voxel size halved (d / 16, the water at half a cell)", kStabilityDepth,
      [](SceneDesc& s) {
          s.rock.voxelSize /= 2;
-         s.water.particleSpacing = std::min(s.water.particleSpacing, s.rock.voxelSize / 3.0);
+         s.water.particleSpacing = std::min(s.water.particleSpacing, s.rock.voxelSize / 2.0);
      }},
 };
 
