@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -96,9 +97,9 @@ SceneProblem cutSceneProblem(const SceneDesc& s) {
         if (s.water.particleSpacing > s.jet.radius)
             return {"water.particle_spacing_mm", "the particle spacing must not exceed the jet radius"};
     }
-    std::unique_ptr<PickGeometry> geometry;
+    std::optional<PickGeometry> geometry;
     try {
-        geometry = std::make_unique<PickGeometry>(pickShapeFromScene(s.pick));
+        geometry.emplace(pickShapeFromScene(s.pick));
     } catch (const std::invalid_argument& e) {
         return {"pick.carbide_diameter_mm", e.what()};
     }

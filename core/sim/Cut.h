@@ -93,6 +93,8 @@ class CutSimulation {
     /// How far the active window reaches ahead of the tip, m.
     double windowAhead() const { return mAhead; }
     size_t contactCandidates() const { return mContact->candidates(); }
+    /// The contact's penalty stiffness (pick/Contact.h, contactStiffness()), N/m.
+    double penaltyStiffness() const { return mContact->stiffness(); }
     /// The water jet, or null for jet.mode = "none" (no particle is ever made then).
     const JetCut* jet() const { return mJet.get(); }
     JetCut* jet() { return mJet.get(); }
