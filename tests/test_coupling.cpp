@@ -1,4 +1,5 @@
 // The rock as a wall for the water: which cells and points take part, erosion, and the load.
+#include "coupling/JetCut.h"
 #include "coupling/PickWall.h"
 #include "coupling/RockWall.h"
 #include "sim/Cut.h"
@@ -427,4 +428,43 @@ TEST_CASE("the coarse and fast presets' water still carries the jet's momentum o
                    << " MPa against " << 0.5e-6 * scene.water.density * r.speed * r.speed << " MPa");
         CHECK(r.force == Approx(force).epsilon(0.05));
     }
+}
+
+TEST_CASE("the jet's water region holds the nozzle with its buffer and the impact point, for every mode",
+          "[coupling][jet][layout]") {
+    // Water emitted outside the region is removed at once: a region that missed the nozzle (the
+    // JRP nozzle a standoff behind the tip) would run a jet that never leaves the nozzle.
+    for (const std::string mode : {"JCP", "JFP", "JRP", "JSP"})
+        for (double d : {0.5e-3, 5e-3, 10e-3, 20e-3, 40e-3})
+            for (double l : {0.0, 2e-3, 15e-3})
+                for (double standoff : {2e-3, 5e-3, 12e-3}) {
+                    SceneDesc s;
+                    s.jet.mode = mode;
+                    s.jet.distance = l;
+                    s.jet.standoff = standoff;
+                    s.pick.depth = d;
+                    const JetLayout L = jetLayout(s);
+                    const Box region = jetWaterRegion(L, d);
+                    // The buffer: three layers of the coarsest preset's water (R / 2.5) upstream,
+                    // across the jet's radius.
+                    const double upstream = 3.5 * 0.4e-3;
+                    // Two unit vectors across the jet: e x y (or e x x when e is along y), and e x u.
+                    const Vec3& e = L.direction;
+                    const bool alongY = std::abs(e[1]) > 0.9;
+                    Vec3 u = alongY ? Vec3{0, e[2], -e[1]} : Vec3{-e[2], 0, e[0]};
+                    const double nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+                    for (double& c : u) c /= nu;
+                    const Vec3 v{e[1] * u[2] - e[2] * u[1], e[2] * u[0] - e[0] * u[2],
+                                 e[0] * u[1] - e[1] * u[0]};
+                    INFO(mode << " d = " << d << " l = " << l << " standoff " << standoff);
+                    for (double a : {0.0, -upstream})
+                        for (const auto& [cu, cv] :
+                             {std::pair{0.0, 0.0}, {1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}}) {
+                            Vec3 p;
+                            for (int k = 0; k < 3; ++k)
+                                p[k] = L.exit[k] + a * e[k] + L.radius * (cu * u[k] + cv * v[k]);
+                            CHECK(region.contains(p));
+                        }
+                    CHECK(region.contains(L.aim));
+                }
 }

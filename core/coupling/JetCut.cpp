@@ -18,6 +18,9 @@ Vec3 plus(const Vec3& a, const Vec3& b) {
 /// How far the region reaches behind the tip or the aim point, whichever is farther back: the
 /// water behind it runs off along the cut groove, where the pick no longer cuts.
 constexpr double kBehind = 4e-3;
+/// How far round the nozzle's exit the region reaches: its buffer layers upstream (three spacings,
+/// under a millimetre at every preset) and the jet's radius.
+constexpr double kNozzleMargin = 2e-3;
 /// A water step below this fraction of the free jet's is a runaway, not physics: the run stops.
 constexpr double kCollapsedStep = 1e-3;
 /// Water slower than this fraction of the free jet's speed and farther than kSettledDistance
@@ -64,8 +67,12 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
 Box jetWaterRegion(const JetLayout& layout, double d) {
     const Vec3& aim = layout.aim;
     const Vec3& exit = layout.exit;
-    return {{std::min(aim[0], 0.0) - kBehind, aim[1] - kJetRegion, -kJetRegion},
-            {std::max(aim[0], exit[0]) + kJetRegion, aim[1] + kJetRegion, std::max(exit[2], d) + 2e-3}};
+    // The nozzle and its buffer: a JRP nozzle sits a standoff behind the tip, farther back than
+    // kBehind, and water emitted outside the region would be removed at once.
+    return {{std::min(std::min(aim[0], 0.0) - kBehind, exit[0] - kNozzleMargin),
+             std::min(aim[1] - kJetRegion, exit[1] - kNozzleMargin), -kJetRegion},
+            {std::max(aim[0], exit[0]) + kJetRegion, std::max(aim[1] + kJetRegion, exit[1] + kNozzleMargin),
+             std::max(exit[2], d) + 2e-3}};
 }
 
 void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {
