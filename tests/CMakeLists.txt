@@ -42,3 +42,11 @@ if(CLANG_FORMAT)
        ${CMAKE_SOURCE_DIR}/drivers/*.cpp ${CMAKE_SOURCE_DIR}/drivers/*.h ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/tests/*.h)
   add_test(NAME clang-format COMMAND ${CLANG_FORMAT} --dry-run --Werror ${_sources})
 endif()
+
+# validation/: the report's logic on made-up runs whose marks are known, and the CI smoke run of
+# one validation case through validation/run.sh, its report checked against the run's own files.
+add_test(NAME validation-report
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/check_validation_report.py ${CMAKE_SOURCE_DIR}/tools
+                 ${CMAKE_SOURCE_DIR}/validation/reference.json)
+add_test(NAME validation-smoke
+         COMMAND bash -c "bash '${CMAKE_SOURCE_DIR}/validation/run.sh' --smoke --threads 2 --binary '$<TARGET_FILE:jetpick>' --out '${CMAKE_CURRENT_BINARY_DIR}/validation_smoke' && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/tests/check_validation_smoke.py' '${CMAKE_CURRENT_BINARY_DIR}/validation_smoke'")
