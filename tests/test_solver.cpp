@@ -117,6 +117,38 @@ TEST_CASE("erosion removes the cell and its orphaned nodes", "[solver][erosion]"
     CHECK(m->energy.kinetic == 0.0);
 }
 
+TEST_CASE("a cracked cell erodes at its crack strain threshold, or at full damage without one",
+          "[solver][erosion]") {
+    // The lone cell pulled apart at 1 m/s: the elongation at erosion over the cell edge is the
+    // crack strain at erosion plus the elastic strain at the tensile strength (sigma_t / E).
+    auto strainAtErosion = [](double threshold) {
+        RockDynamics d;
+        d.voxel = 0.5e-3; // the cell edge studyRock()'s crack band is for
+        auto m = buildRockModel({{0, 0, 0}}, studyRock(d.voxel), d);
+        m->material.erosionCrackStrain = threshold;
+        VelocityBoundary left{"left", {}, 0, -0.5, 0.0, 0.0}, right{"right", {}, 0, 0.5, 0.0, 0.0};
+        for (size_t n = 0; n < m->numNodes; ++n)
+            (m->topology.nodeIjk[n].i == 0 ? left : right).nodes.push_back(uint32_t(n));
+        m->velocityBoundaries = {left, right};
+        double t = 0;
+        for (int s = 0; s < 400000 && m->erodedCells == 0; ++s) {
+            rockStep(*m);
+            t += m->dt;
+        }
+        REQUIRE(m->erodedCells == 1);
+        return std::pair{t * 1.0 / d.voxel, m->material.crackStrainFull};
+    };
+    const RockMaterial mat = studyRock();
+    const double elastic = mat.tensileStrength / mat.youngs;
+    const auto [atDamage, full] = strainAtErosion(0.0);
+    CHECK(atDamage - elastic == Approx(mat.erosionDamage * full).epsilon(0.05));
+    const auto [atThreshold, full2] = strainAtErosion(5.0 * full);
+    CHECK(atThreshold - elastic == Approx(5.0 * full2).epsilon(0.05));
+    // A threshold below full damage changes nothing: the damage criterion comes first.
+    const auto [below, full3] = strainAtErosion(0.1 * full);
+    CHECK(below == Approx(atDamage).epsilon(1e-9));
+}
+
 TEST_CASE("dashpot boundary absorbs a plane P wave", "[solver][boundary]") {
     // A laterally constrained bar, driven for a short pulse at x = 0, with a Lysmer dashpot
     // rho c_p A at the far end: the wave leaves and almost nothing comes back.

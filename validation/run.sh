@@ -6,7 +6,7 @@
 #
 # Sample runs:
 #   bash validation/run.sh                          # the study's cases at fast, one run each (~40 min, 2 threads)
-#   bash validation/run.sh --repeats 3 --stability  # three runs per case, and verify --stability (~2.5 h)
+#   bash validation/run.sh --repeats 3 --stability  # three runs per case, and verify --stability (~2 h)
 #   bash validation/run.sh --fidelity standard      # the forces at the finer preset (many hours)
 #   bash validation/run.sh --smoke --out /tmp/v     # one case, coarse and short, the fast checks (~15 s)
 #   bash validation/run.sh --resume                 # only the runs that did not complete, then the report

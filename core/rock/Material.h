@@ -59,6 +59,10 @@ struct RockMaterial {
     double invCrackStrainFull = 0;   ///< 1 / crackStrainFull
     double erosionDamage = 0;        ///< -
     double erosionPlasticStrain = 0; ///< -
+    /// Crack strain a cracked cell must also reach to erode (0: erosionDamage alone), -. A cell past
+    /// full damage carries no tension but still bears compression: this keeps it in place until
+    /// its crack has opened this far (MAT_ADD_EROSION's principal-strain criterion in spirit).
+    double erosionCrackStrain = 0;
 };
 
 /// Drucker-Prager coefficient for an angle in degrees (plane-strain match).

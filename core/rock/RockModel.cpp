@@ -757,7 +757,7 @@ void cellPhase(RockModel& m) {
     const uint32_t* blockRuns = m.cellBlockRuns.data();
     const size_t nb = m.cellBlockRuns.size() - 1;
     double* blockSum = m.cellBlockSums.data();
-    const double erodeCrack = mat.erosionDamage * mat.crackStrainFull;
+    const double erodeCrack = std::max(mat.erosionDamage * mat.crackStrainFull, mat.erosionCrackStrain);
     const double erodePlastic = mat.erosionPlasticStrain;
     constexpr size_t kChunk = 64; // cells of a run per pass (a multiple of the lane width)
 

@@ -75,6 +75,9 @@ std::vector<ParamSpec> buildTable() {
              "a cell whose tensile damage reaches this is eroded"),
         real("rock.erosion_plastic_strain", "-", 1.0, 0.0, 100.0, excl, M(rock.erosionPlasticStrain),
              "a cell whose equivalent plastic strain reaches this is eroded"),
+        real("rock.erosion_crack_strain", "-", 1.0, 0.0, 10.0, incl, M(rock.erosionCrackStrain),
+             "a cracked cell is eroded only once its crack strain (opening / cell edge) also reaches this; "
+             "0: at rock.erosion_damage alone"),
         real("rock.voxel_mm", "mm", mm, 0.01, 20.0, incl, M(rock.voxelSize), "edge of a rock cell"),
         real("rock.hourglass_coefficient", "-", 1.0, 0.0, 1.0, incl, M(rock.hourglassCoefficient),
              "Flanagan-Belytschko hourglass stiffness, times (lambda + 2 mu) voxel / 8"),

@@ -26,15 +26,17 @@ struct RockDesc {
     double softeningPlasticStrain = 0.01; ///< equivalent plastic strain at residual cohesion, -
     double erosionDamage = 0.99;          ///< erode when tensile damage reaches this, -
     double erosionPlasticStrain = 0.2;    ///< erode when equivalent plastic strain reaches this, -
-    double voxelSize = 1.0e-3;            ///< cell edge, m (d / 10 for the default 10 mm cut)
-    double hourglassCoefficient = 0.1;    ///< Flanagan-Belytschko stiffness coefficient, -
-    double bulkViscosity = 0.06;          ///< linear bulk viscosity coefficient, -
-    double massScaling = 1.0;             ///< density multiplier for the dynamics, -
-    double timeStepSafety = 0.9;          ///< fraction of the Irons-bound critical step, -
-    std::string boundary = "absorbing";   ///< "absorbing" (Lysmer dashpots) or "fixed"
-    double blockLength = 0.580;           ///< experimental block, along x, m
-    double blockWidth = 0.400;            ///< along y, m
-    double blockHeight = 0.200;           ///< along z, m
+    /// A cracked cell erodes only once its crack strain also reaches this (0: at erosionDamage alone), -
+    double erosionCrackStrain = 0.0;
+    double voxelSize = 1.0e-3;          ///< cell edge, m (d / 10 for the default 10 mm cut)
+    double hourglassCoefficient = 0.1;  ///< Flanagan-Belytschko stiffness coefficient, -
+    double bulkViscosity = 0.06;        ///< linear bulk viscosity coefficient, -
+    double massScaling = 1.0;           ///< density multiplier for the dynamics, -
+    double timeStepSafety = 0.9;        ///< fraction of the Irons-bound critical step, -
+    std::string boundary = "absorbing"; ///< "absorbing" (Lysmer dashpots) or "fixed"
+    double blockLength = 0.580;         ///< experimental block, along x, m
+    double blockWidth = 0.400;          ///< along y, m
+    double blockHeight = 0.200;         ///< along z, m
     /// Half-width and depth of the active band around the cut path, in cutting depths.
     double bandDepths = 3.0;
 };

@@ -7,9 +7,12 @@
 namespace jetpick {
 
 RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel) {
-    return makeRockMaterial(r.density, r.youngsModulus, r.poissonRatio, r.ucs, r.tensileStrength,
-                            r.fractureEnergy, r.frictionAngle, r.dilationAngle, r.residualCohesion,
-                            r.softeningPlasticStrain, r.erosionDamage, r.erosionPlasticStrain, voxel);
+    RockMaterial m =
+        makeRockMaterial(r.density, r.youngsModulus, r.poissonRatio, r.ucs, r.tensileStrength,
+                         r.fractureEnergy, r.frictionAngle, r.dilationAngle, r.residualCohesion,
+                         r.softeningPlasticStrain, r.erosionDamage, r.erosionPlasticStrain, voxel);
+    m.erosionCrackStrain = r.erosionCrackStrain;
+    return m;
 }
 
 RockDynamics rockDynamicsFromScene(const RockDesc& r) {
