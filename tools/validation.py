@@ -148,6 +148,7 @@ class Study:
         self.failed = [r for r in self.rows if r.get("status") != "completed"]
         self.done = [r for r in self.rows if r.get("status") == "completed"]
         self.cases = defaultdict(list)
+        self._summaries = {}
         for r in self.done:
             mode = r.get("mode") or "none"
             d = num(r, "depth_mm")
@@ -172,7 +173,10 @@ class Study:
         return self.stat("decrease_rate_pct", mode, p, l, d)
 
     def summary(self, run):
-        return read_json(os.path.join(self.dir, "runs", run, "summary.json"), {})
+        """The run's summary.json, read once."""
+        if run not in self._summaries:
+            self._summaries[run] = read_json(os.path.join(self.dir, "runs", run, "summary.json"), {})
+        return self._summaries[run]
 
     def depths(self, mode="none"):
         return sorted({k[3] for k in self.cases if k[0] == mode})
@@ -268,35 +272,41 @@ def jcp_against_alone(st):
             if st.rows_of("JCP", 60, None, d) and st.rows_of("none", d=d)]
 
 
-def trend_smoother(st, ref):
+def per_depth_trend(st, judge, lead, criterion):
+    """A trend judged at every depth with JCP at 60 MPa and the pick alone: judge(d, jet, alone)
+    gives (holds, text) for one depth; the trend holds when it holds at every depth."""
     pairs = jcp_against_alone(st)
     if not pairs:
         return NOT_MEASURED, "needs JCP at 60 MPa and the pick alone at the same depth"
-    ok, parts = True, []
-    for d, jet, alone in pairs:
-        mj, ma = Stat([num(r, "Fc_mean_N") for r in jet]), Stat([num(r, "Fc_mean_N") for r in alone])
-        sj, sa = Stat([num(r, "Fc_std_N") for r in jet]), Stat([num(r, "Fc_std_N") for r in alone])
-        ok = ok and mj.mean < ma.mean and sj.mean < sa.mean and sj.mean / mj.mean < sa.mean / ma.mean
-        parts.append(f"d = {d:g} mm: mean {ma.mean:.0f} → {mj.mean:.0f} N, standard deviation {sa.mean:.0f} → "
-                     f"{sj.mean:.0f} N (coefficient of variation {sa.mean / ma.mean:.2f} → {sj.mean / mj.mean:.2f})")
-    text = ("JCP at 60 MPa against the pick alone: " + "; ".join(parts) +
-            ". Criterion: at every depth the mean, the standard deviation and the coefficient of variation of Fc "
-            "lower with the jet (smoother relative to its own level, not only smaller).")
-    return (REPRODUCED if ok else NOT_REPRODUCED), text
+    verdicts = [judge(d, jet, alone) for d, jet, alone in pairs]
+    text = lead + "; ".join(part for _, part in verdicts) + ". Criterion: " + criterion
+    return (REPRODUCED if all(ok for ok, _ in verdicts) else NOT_REPRODUCED), text
+
+
+def mean_of(rows, key):
+    return Stat([num(r, key) for r in rows]).mean
+
+
+def trend_smoother(st, ref):
+    def judge(d, jet, alone):
+        mj, ma = mean_of(jet, "Fc_mean_N"), mean_of(alone, "Fc_mean_N")
+        sj, sa = mean_of(jet, "Fc_std_N"), mean_of(alone, "Fc_std_N")
+        ok = mj < ma and sj < sa and sj / mj < sa / ma
+        return ok, (f"d = {d:g} mm: mean {ma:.0f} → {mj:.0f} N, standard deviation {sa:.0f} → {sj:.0f} N "
+                    f"(coefficient of variation {sa / ma:.2f} → {sj / mj:.2f})")
+
+    return per_depth_trend(st, judge, "JCP at 60 MPa against the pick alone: ",
+                           "at every depth the mean, the standard deviation and the coefficient of variation of "
+                           "Fc lower with the jet (smoother relative to its own level, not only smaller).")
 
 
 def trend_peak(st, ref):
-    pairs = jcp_against_alone(st)
-    if not pairs:
-        return NOT_MEASURED, "needs JCP at 60 MPa and the pick alone at the same depth"
-    ok, parts = True, []
-    for d, jet, alone in pairs:
-        pj, pa = Stat([num(r, "Fc_peak_N") for r in jet]), Stat([num(r, "Fc_peak_N") for r in alone])
-        ok = ok and pj.mean < pa.mean
-        parts.append(f"d = {d:g} mm: {pa.mean:.0f} → {pj.mean:.0f} N")
-    text = ("mean peak of Fc, JCP at 60 MPa against the pick alone: " + "; ".join(parts) +
-            ". Criterion: lower with the jet at every depth.")
-    return (REPRODUCED if ok else NOT_REPRODUCED), text
+    def judge(d, jet, alone):
+        pj, pa = mean_of(jet, "Fc_peak_N"), mean_of(alone, "Fc_peak_N")
+        return pj < pa, f"d = {d:g} mm: {pa:.0f} → {pj:.0f} N"
+
+    return per_depth_trend(st, judge, "mean peak of Fc, JCP at 60 MPa against the pick alone: ",
+                           "lower with the jet at every depth.")
 
 
 TRENDS = [trend_pressure, trend_depth, trend_distance, trend_ranking, None, trend_smoother, trend_peak]
