@@ -26,8 +26,9 @@ struct RockDesc {
     double softeningPlasticStrain = 0.01; ///< equivalent plastic strain at residual cohesion, -
     double erosionDamage = 0.99;          ///< erode when tensile damage reaches this, -
     double erosionPlasticStrain = 0.2;    ///< erode when equivalent plastic strain reaches this, -
-    /// A cracked cell erodes only once its crack strain also reaches this (0: at erosionDamage alone), -
-    double erosionCrackStrain = 0.0;
+    /// A cracked cell erodes only once its crack strain also reaches this (0: at erosionDamage alone), -.
+    /// Calibrated on the pick-alone cut (docs/decisions.md, Validation).
+    double erosionCrackStrain = 0.05;
     double voxelSize = 1.0e-3;          ///< cell edge, m (d / 10 for the default 10 mm cut)
     double hourglassCoefficient = 0.1;  ///< Flanagan-Belytschko stiffness coefficient, -
     double bulkViscosity = 0.06;        ///< linear bulk viscosity coefficient, -
