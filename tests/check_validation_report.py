@@ -14,6 +14,7 @@ Usage: check_validation_report.py TOOLS_DIR REFERENCE_JSON
 import csv
 import json
 import os
+import shutil
 import sys
 import tempfile
 import tomllib
@@ -98,6 +99,8 @@ check("| JSP (l = 5 mm) | 26.16 % | 26.2 % | +0.0 |" in text, "modes table row f
 check("**7 of 7 measured trends reproduced**" in text, "trend count")
 check("| `rock.erosion_damage` |" in text, "calibration table")
 check("never pushed the rock" not in text, "no dry jet run flagged")
+check("Reproduced in this run: trends 1, 2, 3, 4, 5, 6, 7." in text and "### Trend" not in text,
+      "section 8 lists every trend as reproduced and no mismatch note")
 
 # 2. Each trend broken alone is caught alone.
 broken = {
@@ -114,6 +117,19 @@ for trend, change in broken.items():
     check(m[trend] == validation.NOT_REPRODUCED, f"trend {trend} broken: {m[trend]}")
     others = {k: v for k, v in m.items() if k != trend and v != validation.REPRODUCED}
     check(not others, f"trend {trend} broken, others: {others}")
+# Section 8 gives a broken trend its note from findings.md, or says that it has none.
+_, notes = validation.findings(os.path.join(os.path.dirname(REF), "findings.md"))
+folder = os.path.join(tmp, "broken1")
+validation.report(folder, os.path.join(folder, "REPORT.md"), REF)
+text = open(os.path.join(folder, "REPORT.md")).read()
+check("### Trend 1 (not reproduced)" in text and "### Trend 2" not in text, "section 8: a heading for trend 1 alone")
+check(1 in notes and notes[1].splitlines()[0] in text, "section 8: trend 1's note from findings.md")
+bare = os.path.join(tmp, "bare")
+os.makedirs(bare)
+shutil.copy(REF, os.path.join(bare, "reference.json"))
+validation.report(folder, os.path.join(folder, "REPORT.md"), os.path.join(bare, "reference.json"))
+check("**No note on this trend's mismatch yet**" in open(os.path.join(folder, "REPORT.md")).read(),
+      "section 8: a trend without a note is said to have none")
 folder = os.path.join(tmp, "broken5")
 write_run(folder, study_like(), {2: 1, 15: 1})
 check(marks(folder)[5] == validation.NOT_REPRODUCED, "trend 5: one groove at 15 mm")

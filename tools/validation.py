@@ -17,6 +17,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 import tomllib
 from collections import defaultdict
@@ -555,6 +556,26 @@ def pictures(run_dir, st, ref, folder):
 # the report
 
 
+def findings(path):
+    """The notes of `findings.md` (beside reference.json): its preamble and, per trend, the text under
+    its `## Trend N` heading (why jetpick does not reproduce it, what was tried, what it changed).
+    The heading itself is the report's: the trend's text and this run's mark."""
+    preamble, notes, current = [], {}, None
+    if not os.path.exists(path):
+        return preamble, notes
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"## Trend (\d+)\b", line)
+            if m:
+                current = int(m.group(1))
+                notes[current] = []
+            elif line.startswith("# "):
+                continue
+            else:
+                (notes[current] if current is not None else preamble).append(line.rstrip("\n"))
+    return preamble, {k: "\n".join(v).strip() for k, v in notes.items()}
+
+
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
     out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
@@ -721,12 +742,19 @@ def report(run_dir, report_path, ref_path):
     L += ["", "No parameter was fitted to a jet case's decrease rate. The presets' knobs (voxel, water spacing, speed-up, "
           "coupling rate, band) are listed in `docs/decisions.md` (\"Fidelity presets and the default scene\") and "
           "their error against run time in the README (\"Error against run time\").", ""]
-    L += ["## 8. Where jetpick and the study part", "",
-          "The marks above are measured; the reasons are argued, with the runs that tried each fix, in "
-          "`docs/decisions.md` (\"Open: the jet's decrease rate is far above the study's\", \"Open: the distance study "
-          "at `fast`\", \"The jet in a cut: coupling\"). Section 3's table is the first thing to read against them: "
-          "where the jet's push is a large share of the pick alone's force, the decrease rate measures that push, not "
-          "the damage the study credits it with.", ""]
+    L += ["## 8. Where jetpick and the study part", ""]
+    preamble, notes = findings(os.path.join(os.path.dirname(os.path.abspath(ref_path)), "findings.md"))
+    if "\n".join(preamble).strip():
+        L += ["\n".join(preamble).strip(), ""]
+    held = [str(i) for i, _, status, _ in tr if status == REPRODUCED]
+    L += [f"Reproduced in this run: trend{'s' if len(held) != 1 else ''} {', '.join(held)}." if held
+          else "No trend reproduced in this run.", ""]
+    for i, text, status, _ in tr:
+        if status == REPRODUCED:
+            continue
+        L += [f"### Trend {i} ({status}): {text}", ""]
+        L += [notes[int(i)] if int(i) in notes else "**No note on this trend's mismatch yet** (`validation/findings.md`): "
+              "a mismatch without a stated reason.", ""]
     with open(report_path, "w") as f:
         f.write("\n".join(L))
     print(f"{report_path}: {len(st.done)} runs, {count} of {measured} measured trends reproduced; {picture_note}")
