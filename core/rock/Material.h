@@ -65,6 +65,11 @@ struct RockMaterial {
     double erosionCrackStrain = 0;
 };
 
+/// Crack strain at which a cracked cell erodes: full enough damage and, if set, the opening threshold.
+inline double erosionCrackThreshold(const RockMaterial& m) {
+    return std::max(m.erosionDamage * m.crackStrainFull, m.erosionCrackStrain);
+}
+
 /// Drucker-Prager coefficient for an angle in degrees (plane-strain match).
 inline double dpBeta(double angleDeg) {
     const double t = std::tan(angleDeg * M_PI / 180.0);

@@ -757,7 +757,7 @@ void cellPhase(RockModel& m) {
     const uint32_t* blockRuns = m.cellBlockRuns.data();
     const size_t nb = m.cellBlockRuns.size() - 1;
     double* blockSum = m.cellBlockSums.data();
-    const double erodeCrack = std::max(mat.erosionDamage * mat.crackStrainFull, mat.erosionCrackStrain);
+    const double erodeCrack = erosionCrackThreshold(mat);
     const double erodePlastic = mat.erosionPlasticStrain;
     constexpr size_t kChunk = 64; // cells of a run per pass (a multiple of the lane width)
 
@@ -844,7 +844,7 @@ double erosionPhase(RockModel& m) {
             m.bulkStress[e] = 0.0f;
             m.status[e] = static_cast<uint8_t>(CellStatus::Eroded);
             ++m.erodedCells;
-            if (m.crackStrain[e] >= m.material.erosionDamage * m.material.crackStrainFull) ++m.erodedByCrack;
+            if (m.crackStrain[e] >= erosionCrackThreshold(m.material)) ++m.erodedByCrack;
             for (int a = 0; a < hex::kNodes; ++a) {
                 const size_t n = m.topology.cellNodes[8 * e + a];
                 const double v2 = m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n];
