@@ -5,6 +5,7 @@ add_library(jetpick_core
   coupling/JetCut.cpp
   coupling/JetLayout.cpp
   coupling/PickWall.cpp
+  coupling/PorePressure.cpp
   coupling/RockWall.cpp
   pick/Contact.cpp
   pick/PickGeometry.cpp

@@ -61,6 +61,11 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
                                  cut.speed(), scene.pick.speedUp, scene.rock.massScaling, cut.rock().numCells,
                                  cut.rock().dt, ctx.threads, out);
 
+    // Said even with --quiet: a result with it on is not one to take for the rock's.
+    if (scene.jet.porePressure && scene.jet.mode != "none")
+        std::cerr << "jetpick: jet.pore_pressure is experimental: in a cut it fractures the whole band "
+                     "and the energy account does not close (docs/decisions.md, \"Pore pressure\")\n";
+
     const int snapshots = scene.output.vtkSnapshots;
     std::vector<std::pair<double, std::string>> pvd;
     double rockSeconds = 0, outputSeconds = 0;
@@ -266,6 +271,10 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             {"water_steps", jet->waterSteps()},
             {"water_time_s", jet->waterTime()},
             {"coupling_rate", scene.jet.couplingRate},
+            {"pore_pressure", scene.jet.porePressure},
+            {"pore_cells_max", jet->poreCellsMax()},
+            {"pore_cells_mean", jet->poreCellsMean()},
+            {"pore_effective_max_MPa", jet->poreEffectiveMax() * 1e-6},
             {"speed_m_per_s", L.speed},
             {"exit_speed_mean_m_per_s", jet->meanExitSpeed()},
             {"exit_from_tip_mm", {L.exit[0] * 1e3, L.exit[1] * 1e3, L.exit[2] * 1e3}},

@@ -35,6 +35,10 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     mFluid = std::make_unique<sph::WcsphFluid>(sph::fluidParamsFromScene(scene.water));
     mWall = RockWall(scene.water.particleSpacing, mFluid->kernel().support());
     mRate = scene.jet.couplingRate;
+    mPore = scene.jet.porePressure;
+    mWall.trackPressure(mPore);
+    // The water in a crack stands at most at the jet's stagnation pressure (coupling/PorePressure.h).
+    mPorePressure.setCap(0.5 * scene.water.density * mLayout.speed * mLayout.speed);
     sph::NozzleDesc nd;
     nd.exit = plus(tip, mLayout.exit);
     nd.axis = mLayout.direction;
@@ -184,7 +188,15 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         mWaterSteps += report.waterSteps;
         mWaterTime += duration;
         // The mean load of these steps, held until the next water step.
-        mLoad.forceOnRock = mWall.loads(rock, duration, mLoads);
+        mLoad.forceOnRock = mWall.loads(rock, duration, mLoads, mPore ? &mWet : nullptr);
+        if (mPore) {
+            // Self-equilibrated per cell: the force on the rock stays the wall's.
+            mPorePressure.loads(rock, mWet, mLoads);
+            mPoreCellsMax = std::max(mPoreCellsMax, mPorePressure.cells());
+            mPoreCellSum += mPorePressure.cells();
+            mPoreEffectiveMax = std::max(mPoreEffectiveMax, mPorePressure.maxEffective());
+        }
+        ++mBatches;
         mLoad.forceOnPick = mPickWall.meanForce(duration);
         for (size_t a = 0; a < 3; ++a) mLoad.forceOnNozzle[a] = nozzleImpulse[a] / duration;
     }

@@ -14,10 +14,11 @@
 //            water field is carried along with the pick by (1 - f) of each rock step's travel, and
 //            the rock sees the steady jet's mean force all the time; what the water gives up per
 //            unit of its time is then f of what the rock receives.
-// Exposure under the pick speed-up: the rock is rate-independent (no time in its damage or
-// erosion laws), so the load the jet puts on each millimetre of the cut, not the time it stays
-// there, is what matters; at every speed-up and coupling rate the rock sees the jet's full force.
-// What this leaves out (jet erosion that grows with time, pore pressure) is listed in the docs.
+// Exposure under the pick speed-up: at every speed-up and coupling rate the rock sees the jet's
+// full force, and its laws have no time in them; but the rock's dynamics do: the damage the jet
+// does to a point grows with the rock's time under it (cracked cells opening, eroding, the next
+// layer taking the load). So the jet's effect shrinks with the speed-up, which nothing scales;
+// measured in docs/decisions.md ("The jet's exposure"): not converged between 300 and 30.
 //
 // The pick is a wall for the water as well (coupling/PickWall.h): the water's force on it is part
 // of the pick force. The nozzle's thrust is not: the pump, not the pick, accelerates the water.
@@ -91,6 +92,11 @@ class JetCut {
     /// Mean exit speed over the water's time so far, m/s (below the free jet's under back pressure).
     double meanExitSpeed() const { return mWaterTime > 0.0 ? mSpeedTime / mWaterTime : mLayout.speed; }
     size_t waterSteps() const { return mWaterSteps; }
+    /// With `jet.pore_pressure`: the most cells at pore pressure in one water batch, the largest
+    /// damage times pressure there (Pa), and the mean number of cells over the batches.
+    size_t poreCellsMax() const { return mPoreCellsMax; }
+    double poreEffectiveMax() const { return mPoreEffectiveMax; }
+    double poreCellsMean() const { return mBatches ? double(mPoreCellSum) / double(mBatches) : 0.0; }
 
   private:
     void rebuildWall(const RockModel& rock, const Vec3& tip);
@@ -104,6 +110,11 @@ class JetCut {
     std::unique_ptr<sph::Nozzle> mNozzle;
     RockWall mWall;
     PickWall mPickWall;
+    bool mPore = false; ///< jet.pore_pressure
+    PorePressure mPorePressure;
+    std::vector<WetCell> mWet; ///< scratch: the wetted cells of a water batch
+    size_t mPoreCellsMax = 0, mPoreCellSum = 0, mBatches = 0;
+    double mPoreEffectiveMax = 0;
     double mRate = 1.0;
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;

@@ -178,6 +178,8 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
         mCells.push_back(e);
     }
     mImpulse.assign(mCells.size(), {0.0, 0.0, 0.0});
+    mPressureTime.assign(mTrackPressure ? mCells.size() : 0, 0.0);
+    mWetTime.assign(mTrackPressure ? mCells.size() : 0, 0.0);
 }
 
 bool RockWall::intact(const RockModel& rock) const {
@@ -232,10 +234,24 @@ void RockWall::accumulate(const sph::WcsphFluid& fluid, double dt) {
         j[1] += fy[p] * dt;
         j[2] += fz[p] * dt;
     }
+    if (!mTrackPressure) return;
+    const auto& pressure = fluid.wallPressure();
+    for (const uint32_t p : fluid.activeWalls()) {
+        if (p >= mSlot.size() || !(pressure[p] > 0.0)) continue;
+        mPressureTime[mSlot[p]] += pressure[p] * dt;
+        mWetTime[mSlot[p]] += dt;
+    }
 }
 
-std::array<double, 3> RockWall::loads(const RockModel& rock, double duration, std::vector<NodeLoad>& out) {
+std::array<double, 3> RockWall::loads(const RockModel& rock, double duration, std::vector<NodeLoad>& out,
+                                      std::vector<WetCell>* wet) {
     out.clear();
+    if (wet) wet->clear();
+    if (mTrackPressure)
+        for (size_t k = 0; k < mCells.size(); ++k) {
+            if (wet && mWetTime[k] > 0.0) wet->push_back({mCells[k], mPressureTime[k] / mWetTime[k]});
+            mPressureTime[k] = mWetTime[k] = 0.0;
+        }
     std::array<double, 3> total{0, 0, 0};
     // One load per node, summed over its wetted cells in a fixed order; the node's entry through a
     // table over the nodes that is all kNone between calls.

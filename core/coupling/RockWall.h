@@ -15,6 +15,7 @@
 //
 // Units: SI.
 
+#include "coupling/PorePressure.h"
 #include "rock/RockModel.h"
 #include "sph/Fluid.h"
 
@@ -53,11 +54,18 @@ class RockWall {
     /// Moves the rock's wall particles with their cells (after a rock step).
     void follow(const RockModel& rock, sph::WallParticles& wall) const;
 
-    /// Adds the wall particles' forces (N) times dt (s) to the impulse per cell.
+    /// Whether accumulate() also gathers the water's pressure on each cell (for the pore pressure,
+    /// coupling/PorePressure.h); off by default. Set it before the first accumulate().
+    void trackPressure(bool on) { mTrackPressure = on; }
+    /// Adds the wall particles' forces (N) times dt (s) to the impulse per cell (and, tracking the
+    /// pressure, the positive pressures of its wall particles in the water's reach times dt).
     void accumulate(const sph::WcsphFluid& fluid, double dt);
     /// The mean force over `duration` (s) of what accumulate() gathered, as node loads (N) on the
-    /// cells' nodes; clears the impulses. Returns the total force, N.
-    std::array<double, 3> loads(const RockModel& rock, double duration, std::vector<NodeLoad>& out);
+    /// cells' nodes; clears the impulses. Returns the total force, N. With `wet` (and the pressure
+    /// tracked), also the cells the water touched and the mean pressure of the water on them (the
+    /// time mean over their wall particles while those had water in reach), Pa.
+    std::array<double, 3> loads(const RockModel& rock, double duration, std::vector<NodeLoad>& out,
+                                std::vector<WetCell>* wet = nullptr);
 
     size_t cells() const { return mCells.size(); }
     size_t size() const { return mSlot.size(); }
@@ -68,6 +76,8 @@ class RockWall {
     std::vector<std::array<double, 3>> mOffset;  ///< of each wall particle from its cell's origin, m
     std::vector<uint32_t> mSlot;                 ///< of each wall particle: its cell in mCells
     std::vector<std::array<double, 3>> mImpulse; ///< per entry of mCells, N s
+    bool mTrackPressure = false;
+    std::vector<double> mPressureTime, mWetTime; ///< per entry of mCells: sum of p dt (Pa s), of dt (s)
     std::vector<uint32_t> mWatched;              ///< the live cells the last rebuild read
     std::vector<uint32_t> mNodeSlot;             ///< scratch of loads(): per rock node, its load
     /// The points of a cell kept for each mask of absent neighbours (one layer), for voxel mMaskVoxel.

@@ -206,6 +206,9 @@ JetBlockResult runJetOnBlock(const SceneDesc& scene, double pressure, double len
         }
 
     RockWall wall(dx, fluid.kernel().support());
+    wall.trackPressure(scene.jet.porePressure);
+    PorePressure pore;
+    std::vector<WetCell> wet;
     const Box region{{-8 * h, -8 * h, -6 * h}, {8 * h, 8 * h, h}};
     fluid.setSolid([&rock](double x, double y, double z) { return inIntactRock(*rock, x, y, z); });
     wall.rebuild(*rock, region, fluid.wall());
@@ -228,10 +231,16 @@ JetBlockResult runJetOnBlock(const SceneDesc& scene, double pressure, double len
             duration += dt;
             ++r.waterSteps;
         }
-        const std::array<double, 3> f = wall.loads(*rock, duration, loads);
+        const std::array<double, 3> f =
+            wall.loads(*rock, duration, loads, scene.jet.porePressure ? &wet : nullptr);
+        if (scene.jet.porePressure) {
+            pore.loads(*rock, wet, loads);
+            r.poreCellsMax = std::max(r.poreCellsMax, pore.cells());
+        }
         r.impulseScale += (std::abs(f[0]) + std::abs(f[1]) + std::abs(f[2])) * rock->dt;
         for (size_t a = 0; a < 3; ++a) r.impulseToRock[a] += f[a] * rock->dt;
-        rock->nodeLoads = loads;
+        rock->nodeLoads.clear();
+        addNodeLoads(*rock, loads); // one entry per node (the pore loads share the wall's nodes)
         rockStep(*rock);
         ++r.rockSteps;
         if (rock->erodedCells != eroded) {

@@ -43,12 +43,14 @@ WaterHammerResult runWaterHammer(const SceneDesc& scene, double pressure, double
 
 /// A water column (the jet's radius and speed at `pressure`, `length` long) fired straight down
 /// onto a free rock block of the scene's rock: the momentum the water loses against what the rock
-/// gains, through the coupling of coupling/RockWall.h with water substeps in each rock step.
+/// gains, through the coupling of coupling/RockWall.h with water substeps in each rock step (and,
+/// with scene.jet.pore_pressure, the pore pressure of coupling/PorePressure.h).
 struct JetBlockResult {
     std::array<double, 3> waterChange{}, rockChange{}; ///< momentum changes over the run, kg m/s
     std::array<double, 3> impulseToRock{};             ///< the loads the rock was given times dt, N s
     double impulseScale = 0;                           ///< sum of |impulse| on the rock, N s
     size_t rockSteps = 0, waterSteps = 0, wallParticles = 0, erodedCells = 0;
+    size_t poreCellsMax = 0; ///< with scene.jet.pore_pressure: the most cells at pore pressure at once
 };
 /// The run lasts length / v + `settle` R / v.
 JetBlockResult runJetOnBlock(const SceneDesc& scene, double pressure, double length, double settle = 20.0);

@@ -169,6 +169,8 @@ std::vector<ParamSpec> buildTable() {
              "jet speed v = coefficient * sqrt(p / 1 MPa) (Bernoulli, discharge 0.999)"),
         real("jet.coupling_rate", "-", 1.0, 0.0, 1.0, excl, M(jet.couplingRate),
              "water time per rock time: 1 runs both on one clock, less runs the water slower"),
+        boolean("jet.pore_pressure", M(jet.porePressure),
+                "water in the cracked cells it wets pushes them apart (Biot, damage as coefficient)"),
         real("jet.inclination_deg", "deg", 1.0, -1.0, 90.0, incl, M(jet.inclination),
              "jet axis angle from the vertical; -1 takes the mode preset"),
 

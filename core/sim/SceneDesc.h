@@ -99,6 +99,9 @@ struct JetDesc {
     /// Water time per rock time in the coupling (1: one clock; below 1 the water runs slower and
     /// is carried along with the pick, coupling/JetCut.h), -.
     double couplingRate = 0.1;
+    /// Water in the cracked cells it wets adds its pressure to their effective stress (DESIGN
+    /// §2.1, coupling/PorePressure.h); off by default.
+    bool porePressure = false;
 };
 
 /// A laboratory specimen test on the voxel rock (the rock-only scene type).
