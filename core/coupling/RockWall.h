@@ -55,7 +55,7 @@ class RockWall {
     void follow(const RockModel& rock, sph::WallParticles& wall) const;
 
     /// Whether accumulate() also gathers the water's pressure on each cell (for the pore pressure,
-    /// coupling/PorePressure.h); off by default. Set it before the first accumulate().
+    /// coupling/PorePressure.h); off by default. Set it before the first rebuild(), which sizes it.
     void trackPressure(bool on) { mTrackPressure = on; }
     /// Adds the wall particles' forces (N) times dt (s) to the impulse per cell (and, tracking the
     /// pressure, the positive pressures of its wall particles in the water's reach times dt).
