@@ -359,3 +359,44 @@ TEST_CASE("rebuilding the rock carries its state and closes the energy balance",
     eb.externalWork += initialKinetic;
     CHECK(eb.balanceErrorRel() < 2e-3);
 }
+
+TEST_CASE("a rebuilt rock's new cells start unstrained, also beside an eroded gap", "[solver][window]") {
+    // Two rows of cells along x (j = 0, 1), one cell high. In row j = 0 the cells i = 0..2 have
+    // eroded, and i = 3..5 beyond them are a fragment moved by half a cell; row j = 1 is intact and
+    // at rest. New cells at i = -2, -1 in both rows: a row of new nodes whose first old node is a
+    // removed one starts at rest. Reaching across the gap to the fragment would give the new cells
+    // of row j = 0 a strain of order one against those of row j = 1.
+    RockDynamics d;
+    d.voxel = 0.5e-3;
+    const double h = d.voxel;
+    auto a = buildRockModel(box(6, 2, 1), studyRock(h), d);
+    for (size_t e = 0; e < a->numCells; ++e) {
+        const Ijk& c = a->topology.cellIjk[e];
+        if (c.j != 0 || c.i > 2) continue;
+        a->status[e] = uint8_t(CellStatus::Eroded);
+        for (int k = 0; k < 8; ++k) --a->nodeCellCount[a->topology.cellNodes[8 * e + size_t(k)]];
+    }
+    // The fragment's nodes that row j = 1 does not share (the plane j = 0).
+    for (size_t n = 0; n < a->numNodes; ++n) {
+        const Ijk& p = a->topology.nodeIjk[n];
+        if (p.j == 0 && p.i >= 3) a->ux[n] = 0.5 * h;
+    }
+    std::vector<Ijk> cells;
+    for (size_t e = 0; e < a->numCells; ++e)
+        if (a->status[e] == uint8_t(CellStatus::Active)) cells.push_back(a->topology.cellIjk[e]);
+    for (int j = 0; j < 2; ++j)
+        for (int i = -2; i < 0; ++i) cells.push_back({i, j, 0});
+    auto b = rebuildRockModel(*a, cells);
+    double worst = 0;
+    for (size_t e = 0; e < b->numCells; ++e) {
+        if (b->topology.cellIjk[e].i >= 0) continue;
+        double lo = 1e300, hi = -1e300;
+        for (int k = 0; k < 8; ++k) {
+            const uint32_t n = b->topology.cellNodes[8 * e + size_t(k)];
+            lo = std::min(lo, b->ux[n]);
+            hi = std::max(hi, b->ux[n]);
+        }
+        worst = std::max(worst, (hi - lo) / h);
+    }
+    CHECK(worst == 0.0);
+}

@@ -319,11 +319,22 @@ std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vec
         const Ijk& p = m->topology.nodeIjk[n];
         const uint32_t o = old.index->nodeIndex(p);
         if (o == kNoIndex || old.nodeCellCount[o] == 0) {
-            for (int step = 1; step <= 64; ++step) {
-                uint32_t near = old.index->nodeIndex({p.i - step, p.j, p.k});
-                if (near == kNoIndex || old.nodeCellCount[near] == 0)
-                    near = old.index->nodeIndex({p.i + step, p.j, p.k});
-                if (near == kNoIndex || old.nodeCellCount[near] == 0) continue;
+            // The first old node along x on either side, nearer first: if it is live, the row of
+            // new nodes carries its displacement on (a rigid extension of the old rock's face); if it
+            // was removed, the row starts at rest. Searching past a removed node would reach across
+            // an eroded gap to whatever is beyond, a fragment the jet or the pick has moved by a
+            // cell, and the new cells would start with a strain of that order.
+            bool blocked[2] = {false, false};
+            for (int step = 1; step <= 64 && !(blocked[0] && blocked[1]); ++step) {
+                uint32_t near = kNoIndex;
+                for (int side = 0; side < 2 && near == kNoIndex; ++side) {
+                    if (blocked[side]) continue;
+                    const uint32_t q = old.index->nodeIndex({side ? p.i + step : p.i - step, p.j, p.k});
+                    if (q == kNoIndex) continue;
+                    blocked[side] = true; // the first old node this side decides it
+                    if (old.nodeCellCount[q] != 0) near = q;
+                }
+                if (near == kNoIndex) continue;
                 m->ux[n] = old.ux[near];
                 m->uy[n] = old.uy[near];
                 m->uz[n] = old.uz[near];
