@@ -12,7 +12,6 @@ void PorePressure::loads(const RockModel& rock, const std::vector<WetCell>& wet,
     else
         for (const uint32_t e : mReached) mPressure[e] = -1.0;
     mReached.clear();
-    mLoaded.clear();
     mMaxEffective = 0;
 
     const auto live = [&](uint32_t e) { return rock.status[e] == uint8_t(CellStatus::Active); };
@@ -49,10 +48,9 @@ void PorePressure::loads(const RockModel& rock, const std::vector<WetCell>& wet,
     }
 
     // The loads in cell order, so that they do not depend on the order the water came in.
-    mLoaded = mReached;
-    std::sort(mLoaded.begin(), mLoaded.end());
+    std::sort(mReached.begin(), mReached.end());
     const double quarterFace = 0.25 * rock.dynamics.voxel * rock.dynamics.voxel;
-    for (const uint32_t e : mLoaded) {
+    for (const uint32_t e : mReached) {
         const double effective = crackDamage(e) * mPressure[e];
         mMaxEffective = std::max(mMaxEffective, effective);
         const double f = effective * quarterFace;
@@ -64,8 +62,8 @@ void PorePressure::loads(const RockModel& rock, const std::vector<WetCell>& wet,
 
 std::vector<WetCell> PorePressure::loaded() const {
     std::vector<WetCell> cells;
-    cells.reserve(mLoaded.size());
-    for (const uint32_t e : mLoaded) cells.push_back({e, mPressure[e]});
+    cells.reserve(mReached.size());
+    for (const uint32_t e : mReached) cells.push_back({e, mPressure[e]});
     return cells;
 }
 

@@ -48,15 +48,14 @@ class PorePressure {
     void loads(const RockModel& rock, const std::vector<WetCell>& wet, std::vector<NodeLoad>& out);
 
     /// Of the last loads(): the cells at pore pressure, and the largest pressure times damage, Pa.
-    size_t cells() const { return mLoaded.size(); }
+    size_t cells() const { return mReached.size(); }
     double maxEffective() const { return mMaxEffective; }
     /// The cells at pore pressure in the last loads(), with their pressures (ascending cell index).
     std::vector<WetCell> loaded() const;
 
   private:
     std::vector<double> mPressure;  ///< per rock cell: the pressure reached, < 0 where none
-    std::vector<uint32_t> mReached; ///< cells whose mPressure is set (reset at the next call)
-    std::vector<uint32_t> mLoaded;  ///< of the reached: the cracked ones, which carry a load
+    std::vector<uint32_t> mReached; ///< cells whose mPressure is set, in cell order after loads()
     std::vector<uint32_t> mQueue;
     double mMaxEffective = 0;
     double mCap = 1e300;
