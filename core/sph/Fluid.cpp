@@ -96,8 +96,10 @@ struct Constants {
     double h, invH, eta2, tiny, alpha, beta, mass;
 };
 
-/// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out.
-template <KernelKind K, bool Masked>
+/// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out. Without Viscous
+/// the pairs carry no artificial viscosity (the walls' pairs: Constants' alpha and beta are zero
+/// there, and the terms are not evaluated).
+template <KernelKind K, bool Masked, bool Viscous>
 [[gnu::always_inline]] inline void addPairs(const Self& s, const Neighbours& n, size_t j, size_t end,
                                             const Constants& k, Sums<VecD>& sum) {
     using T = VecD;
@@ -122,13 +124,16 @@ template <KernelKind K, bool Masked>
     const T rhoj = lanes::load<T>(n.rho + j);
     sum.drho += vdotx * f;
     sum.diffusion += lanes::load<T>(n.vol + j) * (rhoj - s.rho) * f;
-    const T soft = lanes::rsqrt(T(r2 + k.eta2));
-    const T mu = k.h * vdotx * soft * soft;
-    // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with <1/rho> the mean of the pair's 1/rho.
-    const T viscous = (-k.alpha * 0.5 * (s.c + lanes::load<T>(n.c + j)) * mu + k.beta * mu * mu) *
-                      (0.5 * (s.invRho + lanes::load<T>(n.invRho + j)));
-    const T pi = vdotx < 0.0 ? viscous : T{};
-    const T coef = (s.pr + lanes::load<T>(n.pr + j) + pi) * f;
+    T coef = s.pr + lanes::load<T>(n.pr + j);
+    if constexpr (Viscous) {
+        const T soft = lanes::rsqrt(T(r2 + k.eta2));
+        const T mu = k.h * vdotx * soft * soft;
+        // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with <1/rho> the mean of the pair's 1/rho.
+        const T viscous = (-k.alpha * 0.5 * (s.c + lanes::load<T>(n.c + j)) * mu + k.beta * mu * mu) *
+                          (0.5 * (s.invRho + lanes::load<T>(n.invRho + j)));
+        coef += vdotx < 0.0 ? viscous : T{};
+    }
+    coef *= f;
     sum.ax -= coef * dx;
     sum.ay -= coef * dy;
     sum.az -= coef * dz;
@@ -137,7 +142,7 @@ template <KernelKind K, bool Masked>
 
 /// Particle i's sums over its nine neighbour ranges, eight lanes at a time; returns the pairs
 /// evaluated.
-template <KernelKind K>
+template <KernelKind K, bool Viscous>
 size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const Neighbours& neighbours,
                    const Constants& constants, Sums<VecD>& sums) {
     // Local copies: the sums stay in registers and the array pointers need no reload after each
@@ -150,8 +155,8 @@ size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t first = range[0], last = range[1];
         size_t j = first;
-        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addPairs<K, false>(s, nb, j, last, k, v);
-        if (j < last) addPairs<K, true>(s, nb, j, last, k, v);
+        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addPairs<K, false, Viscous>(s, nb, j, last, k, v);
+        if (j < last) addPairs<K, true, Viscous>(s, nb, j, last, k, v);
         pairs += last - first;
     }
     sums = v;
@@ -295,11 +300,12 @@ void WcsphFluid::computeRates() {
                      g.vz[i], g.rho[i], g.pr[i], g.c[i],  g.invRho[i]};
         Sums<VecD> v, vw; // the water pairs, the wall pairs
         const uint32_t cell = fluidCell[i];
-        pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mCells, cell, fluidNb, k, v)
-                          : sumParticle<KernelKind::CubicSpline>(s, mCells, cell, fluidNb, k, v);
+        pairs += wendland ? sumParticle<KernelKind::WendlandC2, true>(s, mCells, cell, fluidNb, k, v)
+                          : sumParticle<KernelKind::CubicSpline, true>(s, mCells, cell, fluidNb, k, v);
         if (nw > 0)
-            pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mWallCells, cell, wallNb, kWall, vw)
-                              : sumParticle<KernelKind::CubicSpline>(s, mWallCells, cell, wallNb, kWall, vw);
+            pairs += wendland
+                         ? sumParticle<KernelKind::WendlandC2, false>(s, mWallCells, cell, wallNb, kWall, vw)
+                         : sumParticle<KernelKind::CubicSpline, false>(s, mWallCells, cell, wallNb, kWall, vw);
         // Combine. The work of a water pair is shared by its two particles; that of a wall pair
         // goes to the water particle alone (the wall has no energy), see the header.
         mDrho[i] = k.mass * (lanes::sum(v.drho) + lanes::sum(vw.drho)) -
@@ -318,8 +324,9 @@ void WcsphFluid::computeRates() {
         const Self s{wg.x[w],  wg.y[w],   wg.z[w],  wg.vx[w], wg.vy[w],
                      wg.vz[w], wg.rho[w], wg.pr[w], wg.c[w],  wg.invRho[w]};
         Sums<VecD> v;
-        pairs += wendland ? sumParticle<KernelKind::WendlandC2>(s, mCells, wallCell[w], fluidNb, kWall, v)
-                          : sumParticle<KernelKind::CubicSpline>(s, mCells, wallCell[w], fluidNb, kWall, v);
+        pairs += wendland
+                     ? sumParticle<KernelKind::WendlandC2, false>(s, mCells, wallCell[w], fluidNb, kWall, v)
+                     : sumParticle<KernelKind::CubicSpline, false>(s, mCells, wallCell[w], fluidNb, kWall, v);
         const size_t o = mActive[mWallCells.order()[w]];
         mWallFx[o] = k.mass * k.mass * lanes::sum(v.ax);
         mWallFy[o] = k.mass * k.mass * lanes::sum(v.ay);

@@ -16,6 +16,7 @@ Kernel::Kernel(KernelKind k, double smoothingLength) : kind(k), h(smoothingLengt
     norm = k == KernelKind::WendlandC2 ? 21.0 / (16.0 * pi * h3) : 1.0 / (pi * h3);
     invH2 = 1.0 / (h * h);
     support2 = 4.0 * h * h;
+    gradScale = (k == KernelKind::WendlandC2 ? -5.0 * norm : norm) * invH2;
 }
 
 } // namespace jetpick::sph

@@ -29,6 +29,7 @@ struct Kernel {
     double norm = 0;     ///< a (Wendland) or s (cubic), 1/m^3
     double invH2 = 0;    ///< 1/h^2, 1/m^2
     double support2 = 0; ///< (2h)^2, m^2
+    double gradScale = 0; ///< norm / h^2 times -5 (Wendland) or 1 (cubic): F's factor, 1/m^5
 
     Kernel() = default;
     Kernel(KernelKind k, double smoothingLength);
@@ -78,13 +79,13 @@ struct Kernel {
     [[gnu::always_inline]] T gradientFactorAt(T q) const {
         if constexpr (K == KernelKind::WendlandC2) {
             const T t = lanes::vmax(T(1.0 - 0.5 * q), T{});
-            return (-5.0 * norm * invH2) * t * t * t;
+            return gradScale * t * t * t;
         } else {
             // W'(q)/(h^2 q): inner s(-3 + 9/4 q), outer -3/4 s (2 - q)^2 / q (q >= 1: no division by 0).
             const T t = lanes::vmax(T(2.0 - q), T{});
             const T inner = 2.25 * q - 3.0;
             const T outer = -0.75 * t * t / lanes::vmax(q, T{} + 1.0);
-            return (norm * invH2) * (q < 1.0 ? inner : outer);
+            return gradScale * (q < 1.0 ? inner : outer);
         }
     }
 };
