@@ -3,6 +3,7 @@
 #include "sim/Cut.h"
 #include "sim/Specimen.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <omp.h>
@@ -143,8 +144,21 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     CHECK(cut.jet()->peakParticles() > 0);
     // Every particle made is live or was removed.
     const JetCut& j = *cut.jet();
-    CHECK(j.emitted() ==
-          j.fluid().particles().size() + j.removedOutside() + j.removedSettled() + j.removedSqueezed());
+    CHECK(j.emitted() == j.fluid().particles().size() + j.removedOutside() + j.removedSettled() +
+                             j.removedSqueezed() + j.removedCompressed());
+    // The compression far beyond any impact of the jet: on the Hugoniot, the EOS at that density
+    // and the shock's energy gives rho0 Us up with up four times the free jet's speed.
+    {
+        const sph::WaterEos& eos = j.fluid().params().eos;
+        const double up = 4.0 * j.layout().speed, us = eos.shockSpeed(up);
+        const double rho = j.compressedDensity(), mu = rho / eos.rho0 - 1.0;
+        const double p = eos.rho0 * us * up, energy = p * mu / (2.0 * (1.0 + mu));
+        CHECK(eos.pressure(rho, energy) == Approx(p).epsilon(1e-6));
+        CHECK(rho > 1.4 * eos.rho0);
+        CHECK(rho < 1.45 * eos.rho0); // 40 MPa: far below the Grueneisen form's pole at 2.15 rho0
+        CHECK(j.densityMax() > eos.rho0);
+        CHECK(j.removedCompressed() == 0); // this cut compresses no water that far
+    }
     CHECK(j.particlesInPickMax() == 0);
     CHECK(j.particlesInRockMax() == 0);
     CHECK(cut.jet()->wallParticles() > 0);
@@ -173,6 +187,31 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
             CHECK(std::string(e.what()).find("time step collapsed") != std::string::npos);
             CHECK(std::string(e.what()).find("1e+08 m/s") != std::string::npos);
         }
+    }
+
+    // Water pressed beyond compressedDensity() (here by hand) leaves at the next water step, is
+    // counted, and the rest goes on.
+    {
+        CutSimulation pressed(wet);
+        const size_t primed = pressed.jet()->fluid().particles().size();
+        while (pressed.jet()->fluid().particles().size() < 3 * primed) pressed.step();
+        auto& p = pressed.jet()->fluid().particles();
+        const double rho = pressed.jet()->compressedDensity();
+        // The three lowest particles, far below the nozzle's buffer (which holds its own at
+        // rho0), 5 % over the limit: a pressure of about 2 GPa, a step the water can still take.
+        std::vector<size_t> byHeight(p.size());
+        for (size_t i = 0; i < p.size(); ++i) byHeight[i] = i;
+        std::sort(byHeight.begin(), byHeight.end(), [&](size_t a, size_t b) { return p.z[a] < p.z[b]; });
+        for (size_t k = 0; k < 3; ++k) p.rho[byHeight[k]] = 1.05 * rho;
+        const JetCut& q = *pressed.jet();
+        const size_t steps = q.waterSteps();
+        while (q.waterSteps() == steps) pressed.step(); // the next water step
+        CHECK(q.removedCompressed() == 3);
+        CHECK(q.densityMax() > rho);
+        CHECK(q.emitted() == q.fluid().particles().size() + q.removedOutside() + q.removedSettled() +
+                                 q.removedSqueezed() + q.removedCompressed());
+        for (int s = 0; s < 20; ++s) pressed.step();
+        CHECK(q.removedCompressed() == 3);
     }
 
     // JCP: the jet leaves the nose where the pick presses the rock; the two loads share nodes and

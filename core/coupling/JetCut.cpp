@@ -53,6 +53,13 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
         const sph::FluidParams& fp = mFluid->params();
         const double v = mLayout.speed;
         mJetStep = fp.cfl * mFluid->kernel().h / (std::max(fp.eos.c, fp.eos.shockSpeed(v)) + v);
+        // Behind a shock driven at up: rho / rho0 = Us / (Us - up). The hardest impact the jet
+        // makes is its water hammer, the water stopped at once (up = v, 1.15 rho0 at 40 MPa);
+        // water trapped under the pick goes further (1.26 rho0 in the default cut) and comes
+        // back. The guard sits at a shock four times the jet's speed (1.43 rho0 at 40 MPa, 1.71
+        // at 300 MPa, below the Grueneisen form's pole at 2.15 at any speed).
+        const double up = 4.0 * v, us = fp.eos.shockSpeed(up);
+        mCompressedDensity = us > up ? fp.eos.rho0 * us / (us - up) : 2.0 * fp.eos.rho0;
     }
     mPickWall = PickWall(PickGeometry(pickShapeFromScene(scene.pick)), mLayout, waterRegion(),
                          scene.water.particleSpacing, mFluid->kernel().support());
@@ -85,6 +92,18 @@ void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {
     mWall.rebuild(rock, {plus(tip, region.lo), plus(tip, region.hi)}, mFluid->wall());
     mEroded = rock.erodedCells;
     mWallTipX = tip[0];
+}
+
+void JetCut::removeCompressed() {
+    auto& p = mFluid->particles();
+    const size_t n = p.size();
+    double densest = 0;
+    for (size_t i = 0; i < n; ++i) densest = std::max(densest, p.rho[i]);
+    mDensityMax = std::max(mDensityMax, densest);
+    if (densest <= mCompressedDensity) return;
+    mFlags.assign(n, 0);
+    for (size_t i = 0; i < n; ++i) mFlags[i] = p.rho[i] > mCompressedDensity;
+    mRemovedCompressed += p.eraseFlagged(mFlags);
 }
 
 std::string JetCut::collapseReport() const {
@@ -181,6 +200,7 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
             mWall.accumulate(*mFluid, dt);
             mPickWall.accumulate(*mFluid, pickFirst, dt);
             mEmitted += mNozzle->emit(*mFluid, dt, pickVelocity);
+            removeCompressed();
             mOwed -= dt;
             duration += dt;
             ++report.waterSteps;

@@ -82,6 +82,14 @@ class JetCut {
     size_t removedSettled() const { return mRemovedSettled; }
     /// Particles removed because the pick's push put them in the rock: caught between the two.
     size_t removedSqueezed() const { return mRemovedSqueezed; }
+    /// Particles removed because they were compressed far beyond any impact of this jet (denser
+    /// than behind a shock at four times the free jet's speed, compressedDensity()): water
+    /// trapped in a closing gap the cells cannot resolve, on its way to the Grueneisen form's pole
+    /// (D = 0 at 2.15 rho0), where its pressure and sound speed diverge.
+    size_t removedCompressed() const { return mRemovedCompressed; }
+    double compressedDensity() const { return mCompressedDensity; } ///< kg/m^3
+    /// The largest water density of any step, before the removal above, kg/m^3.
+    double densityMax() const { return mDensityMax; }
     /// Particles stopped at the wall of the rock or the pick (sph/Fluid.h): spray that the walls'
     /// pressure did not hold.
     size_t stoppedAtWall() const { return mFluid->stoppedAtWall(); }
@@ -100,6 +108,8 @@ class JetCut {
 
   private:
     void rebuildWall(const RockModel& rock, const Vec3& tip);
+    /// Removes the water denser than compressedDensity() (see removedCompressed()).
+    void removeCompressed();
     /// The message of a collapsed water step: the step, the fastest particle, where it is.
     std::string collapseReport() const;
     Box waterRegion() const { return jetWaterRegion(mLayout, mScene.pick.depth); }
@@ -119,7 +129,9 @@ class JetCut {
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;
     size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mRemovedOutside = 0,
-           mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0, mRemovedSqueezed = 0;
+           mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0, mRemovedSqueezed = 0, mRemovedCompressed = 0;
+    double mCompressedDensity = 0, mDensityMax = 0;
+    std::vector<uint8_t> mFlags;   ///< scratch: particles to remove
     std::vector<uint32_t> mPushed; ///< scratch: the particles the pick pushed in this step
     double mWaterTime = 0;
     const RockModel* mRock = nullptr; ///< the rock and tip of the current step, for the solid test

@@ -155,7 +155,8 @@ size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t first = range[0], last = range[1];
         size_t j = first;
-        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addPairs<K, false, Viscous>(s, nb, j, last, k, v);
+        for (; j + lanes::kWidth <= last; j += lanes::kWidth)
+            addPairs<K, false, Viscous>(s, nb, j, last, k, v);
         if (j < last) addPairs<K, true, Viscous>(s, nb, j, last, k, v);
         pairs += last - first;
     }
@@ -303,9 +304,10 @@ void WcsphFluid::computeRates() {
         pairs += wendland ? sumParticle<KernelKind::WendlandC2, true>(s, mCells, cell, fluidNb, k, v)
                           : sumParticle<KernelKind::CubicSpline, true>(s, mCells, cell, fluidNb, k, v);
         if (nw > 0)
-            pairs += wendland
-                         ? sumParticle<KernelKind::WendlandC2, false>(s, mWallCells, cell, wallNb, kWall, vw)
-                         : sumParticle<KernelKind::CubicSpline, false>(s, mWallCells, cell, wallNb, kWall, vw);
+            pairs +=
+                wendland
+                    ? sumParticle<KernelKind::WendlandC2, false>(s, mWallCells, cell, wallNb, kWall, vw)
+                    : sumParticle<KernelKind::CubicSpline, false>(s, mWallCells, cell, wallNb, kWall, vw);
         // Combine. The work of a water pair is shared by its two particles; that of a wall pair
         // goes to the water particle alone (the wall has no energy), see the header.
         mDrho[i] = k.mass * (lanes::sum(v.drho) + lanes::sum(vw.drho)) -

@@ -25,10 +25,10 @@ KernelKind kernelKindFromName(const std::string& name);
 
 struct Kernel {
     KernelKind kind = KernelKind::WendlandC2;
-    double h = 0;        ///< smoothing length, m
-    double norm = 0;     ///< a (Wendland) or s (cubic), 1/m^3
-    double invH2 = 0;    ///< 1/h^2, 1/m^2
-    double support2 = 0; ///< (2h)^2, m^2
+    double h = 0;         ///< smoothing length, m
+    double norm = 0;      ///< a (Wendland) or s (cubic), 1/m^3
+    double invH2 = 0;     ///< 1/h^2, 1/m^2
+    double support2 = 0;  ///< (2h)^2, m^2
     double gradScale = 0; ///< norm / h^2 times -5 (Wendland) or 1 (cubic): F's factor, 1/m^5
 
     Kernel() = default;
