@@ -1,5 +1,6 @@
 // The explicit rock solver: thread independence, energy balance, erosion, boundaries, health checks.
 #include "TestSupport.h"
+#include "rock/Hex.h"
 #include "rock/RockModel.h"
 #include "sim/Specimen.h"
 
@@ -320,6 +321,56 @@ TEST_CASE("the vectorised node phase gives the index-table forces", "[solver][to
         }
     }
     CHECK(worst < 1e-12);
+}
+
+TEST_CASE("the vectorised cell phase gives each cell its elastic stress increment", "[solver][topology]") {
+    // From zero stress and random small node velocities (no force, so the node phase keeps them):
+    // every cell's stress after one step is lambda tr(de) I + 2 G de, with de = sym(grad v) dt from
+    // its eight nodes at the centre, dN_a/dx = (xi_a, eta_a, zeta_a) / (4 h). The ragged block has
+    // runs of every length, so the lanes' masked remainders are covered.
+    RockDynamics d;
+    d.bulkViscosity = 0.0;
+    const RockMaterial mat = studyRock();
+    auto m = buildRockModel(raggedCells(), mat, d);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> speed(-1e-3, 1e-3);
+    for (size_t n = 0; n < m->numNodes; ++n) {
+        m->vx[n] = speed(rng);
+        m->vy[n] = speed(rng);
+        m->vz[n] = speed(rng);
+    }
+    const std::vector<double> vx(m->vx.data(), m->vx.data() + m->numNodes),
+        vy(m->vy.data(), m->vy.data() + m->numNodes), vz(m->vz.data(), m->vz.data() + m->numNodes);
+    rockStep(*m);
+    const double h = d.voxel, dt = m->dt;
+    double worst = 0, scale = 0;
+    for (size_t e = 0; e < m->numCells; ++e) {
+        double L[3][3] = {};
+        for (int a = 0; a < 8; ++a) {
+            const size_t n = m->topology.cellNodes[8 * e + size_t(a)];
+            const double v[3] = {vx[n], vy[n], vz[n]}, g[3] = {hex::xi(a), hex::eta(a), hex::zeta(a)};
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) L[i][j] += v[i] * g[j] / (4.0 * h);
+        }
+        double de[3][3];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) de[i][j] = 0.5 * (L[i][j] + L[j][i]) * dt;
+        const double tr = de[0][0] + de[1][1] + de[2][2];
+        const double expect[6] = {mat.lambda * tr + 2 * mat.shear * de[0][0],
+                                  mat.lambda * tr + 2 * mat.shear * de[1][1],
+                                  mat.lambda * tr + 2 * mat.shear * de[2][2],
+                                  2 * mat.shear * de[0][1],
+                                  2 * mat.shear * de[1][2],
+                                  2 * mat.shear * de[0][2]};
+        const double got[6] = {m->sxx[e], m->syy[e], m->szz[e], m->sxy[e], m->syz[e], m->sxz[e]};
+        for (int c = 0; c < 6; ++c) {
+            worst = std::max(worst, std::abs(got[c] - expect[c]));
+            scale = std::max(scale, std::abs(expect[c]));
+        }
+    }
+    REQUIRE(scale > 0);
+    CHECK(worst < 1e-9 * scale);
+    CHECK(m->plasticReturns == 0); // the velocities are small: every cell stays elastic
 }
 
 TEST_CASE("rebuilding the rock carries its state and closes the energy balance", "[solver][energy][window]") {

@@ -718,7 +718,7 @@ def report(run_dir, report_path, ref_path):
                    [[f"`{r['name']}`", r.get("status", "—"), "yes" if r["passed"] else "**no**", f"{r['measured']:.2g}",
                      f"{r.get('smallest_dt_s', float('nan')):.3g}", r.get("detail", "")] for r in stability])
     else:
-        L += ["not run (`validation/run.sh --stability` runs them, about 17 minutes on 2 threads)"]
+        L += ["not run (`validation/run.sh --stability` runs them, about 28 minutes on 2 threads)"]
 
     L += ["", "## 7. Calibration", "", ref["calibration"]["policy"] + " Every parameter the study does not give, its value "
           "in these runs (from a run's `scene.resolved.toml`) and what it was chosen on:", ""]

@@ -84,6 +84,39 @@ template <class T>
 [[gnu::always_inline]] inline void store(float* p, VecF v) {
     std::memcpy(p, &v, sizeof v);
 }
+/// Stores the first `valid` lanes of v (1..kWidth) and leaves the memory of the others alone,
+/// which may belong to another thread: the masked remainder of a loop.
+[[gnu::always_inline]] inline void storeFirst(double* p, double v, int) {
+    *p = v;
+}
+[[gnu::always_inline]] inline void storeFirst(double* p, VecD v, int valid) {
+    if (valid >= kWidth) return store(p, v);
+#ifdef __AVX512F__
+    _mm512_mask_storeu_pd(p, __mmask8((1u << valid) - 1u), (__m512d)v);
+#else
+    for (int l = 0; l < valid; ++l) p[l] = v[l];
+#endif
+}
+[[gnu::always_inline]] inline void storeFirst(float* p, float v, int) {
+    *p = v;
+}
+[[gnu::always_inline]] inline void storeFirst(float* p, VecF v, int valid) {
+    if (valid >= kWidth) return store(p, v);
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    _mm256_mask_storeu_ps(p, __mmask8((1u << valid) - 1u), (__m256)v);
+#else
+    for (int l = 0; l < valid; ++l) p[l] = v[l];
+#endif
+}
+/// v in the first `valid` lanes, zero in the others.
+[[gnu::always_inline]] inline double firstLanes(double v, int) {
+    return v;
+}
+[[gnu::always_inline]] inline VecD firstLanes(VecD v, int valid) {
+    if (valid >= kWidth) return v;
+    const VecD lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    return lane < double(valid) ? v : VecD{};
+}
 
 /// Conversions between the float and double lanes.
 [[gnu::always_inline]] inline double toDouble(float v) {

@@ -373,26 +373,28 @@ void nodeInternalForce(const RockModel& m, size_t n, double f[3]) {
 
 namespace {
 
-/// Leapfrog update of node n (or of the lanes from n) from its force; returns
-/// m v(n - 1/2) . v(n + 1/2) over the node's mass share (2 x the whole-step kinetic energy over
-/// nodeShare).
+/// Leapfrog update of node n (or of the lanes from n, the first `valid` of them) from its force;
+/// returns m v(n - 1/2) . v(n + 1/2) over the node's mass share (2 x the whole-step kinetic energy
+/// over nodeShare), zero in the lanes past `valid`.
 struct NodeAdvance {
     double *ux, *uy, *uz, *vx, *vy, *vz;
     const uint8_t* count;
     const double* invMass;
     double dt;
     template <class T>
-    [[gnu::always_inline]] T operator()(size_t n, T fx, T fy, T fz) const {
+    [[gnu::always_inline]] T operator()(size_t n, T fx, T fy, T fz, int valid = lanes::kWidth) const {
         using lanes::load;
-        using lanes::store;
+        const auto store = [valid](double* p, T v) { lanes::storeFirst(p, v, valid); };
         T w, cells;
         if constexpr (sizeof(T) == sizeof(double)) {
             cells = count[n];
             w = dt * invMass[count[n]];
         } else {
             for (int l = 0; l < lanes::kWidth; ++l) {
-                cells[l] = count[n + l];
-                w[l] = dt * invMass[count[n + l]];
+                // Past `valid` the counts may be another segment's or the padding's: read none.
+                const uint8_t c = l < valid ? count[n + l] : 0;
+                cells[l] = c;
+                w[l] = dt * invMass[c];
             }
         }
         const T ox = load<T>(vx + n), oy = load<T>(vy + n), oz = load<T>(vz + n);
@@ -403,15 +405,18 @@ struct NodeAdvance {
         store(ux + n, load<T>(ux + n) + dt * nx);
         store(uy + n, load<T>(uy + n) + dt * ny);
         store(uz + n, load<T>(uz + n) + dt * nz);
-        return cells * (ox * nx + oy * ny + oz * nz);
+        return lanes::firstLanes(T(cells * (ox * nx + oy * ny + oz * nz)), valid);
     }
 };
 
-/// Node r of a segment (or the lanes from r): its cells below and above in column c are cells
-/// base[c] + r and base[c] + r + 1, read with unit stride.
+/// Node r of a segment (or the lanes from r, the first `valid` of them): its cells below and
+/// above in column c are cells base[c] + r and base[c] + r + 1, read with unit stride. Lanes past
+/// `valid` read the cells and nodes after the segment's (inside the arrays' padding) and store
+/// nothing.
 template <class T>
 [[gnu::always_inline]] inline T segmentNodes(const GatherView& g, const NodeAdvance& advance,
-                                             const size_t base[4], size_t n0, size_t r) {
+                                             const size_t base[4], size_t n0, size_t r,
+                                             int valid = lanes::kWidth) {
     NodeSums<T> f;
     addCell<0>(g, base[0] + r, f);
     addCell<1>(g, base[1] + r, f);
@@ -423,7 +428,7 @@ template <class T>
     addCell<7>(g, base[3] + r + 1, f);
     T fx, fy, fz;
     nodeForce(g, f, fx, fy, fz);
-    return advance(n0 + r, fx, fy, fz);
+    return advance(n0 + r, fx, fy, fz, valid);
 }
 
 void nodePhase(RockModel& m) {
@@ -464,7 +469,10 @@ void nodePhase(RockModel& m) {
             size_t r = 0;
             for (; r + lanes::kWidth <= seg.length; r += lanes::kWidth)
                 kineticLanes += segmentNodes<lanes::VecD>(g, advance, base, seg.first, r);
-            for (; r < seg.length; ++r) kinetic2 += segmentNodes<double>(g, advance, base, seg.first, r);
+            // The remainder in one masked group of lanes.
+            if (r < seg.length)
+                kineticLanes +=
+                    segmentNodes<lanes::VecD>(g, advance, base, seg.first, r, int(seg.length - r));
         }
         blockSum[b] = 0.5 * nodeShare * (lanes::sum(kineticLanes) + kinetic2);
     }
@@ -651,22 +659,27 @@ template <class T>
                   2.0 * ((old.xy + s.xy) * de.xy + (old.yz + s.yz) * de.yz + (old.xz + s.xz) * de.xz));
 }
 
-/// Pass 1 over cell e (or the lanes from e), local index r in its run: strain increment,
-/// hourglass and bulk viscous forces, elastic trial. A cell whose trial leaves a surface keeps its
-/// old stress and is flagged for pass 2; its increment goes to `de` at slot t.
+constexpr size_t kChunk = 64; // cells of a run per cell pass (a multiple of the lane width)
+
+/// Pass 1 over cell e (or the lanes from e, the first `valid` of them), local index r in its run:
+/// strain increment, hourglass and bulk viscous forces, elastic trial. A cell whose trial leaves
+/// a surface keeps its old stress and is flagged for pass 2; its increment goes to `de` at slot
+/// t. Lanes past `valid` read the cells and nodes after the run's (inside the arrays' padding),
+/// count as not live and store nothing but their scratch slots.
 template <class T>
 [[gnu::always_inline]] inline void cellPass(const CellView& c, const size_t nodeBase[4], size_t r, size_t e,
-                                            size_t t, double (*deOut)[64], uint8_t* needsReturn,
-                                            CellPassSums<T>& sums) {
+                                            size_t t, double (*deOut)[kChunk + lanes::kWidth],
+                                            uint8_t* needsReturn, CellPassSums<T>& sums,
+                                            int valid = lanes::kWidth) {
     using lanes::load;
-    using lanes::store;
+    const auto store = [valid](auto* p, auto v) { lanes::storeFirst(p, v, valid); };
     using Mask = lanes::MaskOf<T>;
     Mask live;
     if constexpr (sizeof(T) == sizeof(double)) {
         live = c.status[e] == static_cast<uint8_t>(CellStatus::Active);
     } else {
         for (int l = 0; l < lanes::kWidth; ++l)
-            live[l] = c.status[e + l] == static_cast<uint8_t>(CellStatus::Active) ? -1 : 0;
+            live[l] = l < valid && c.status[e + l] == static_cast<uint8_t>(CellStatus::Active) ? -1 : 0;
     }
     const T zero{};
     CellSums<T> k;
@@ -719,12 +732,13 @@ template <class T>
     store(c.sxy + e, keep ? s.xy : old.xy);
     store(c.syz + e, keep ? s.yz : old.yz);
     store(c.sxz + e, keep ? s.xz : old.xz);
-    store(deOut[0] + t, de.xx);
-    store(deOut[1] + t, de.yy);
-    store(deOut[2] + t, de.zz);
-    store(deOut[3] + t, de.xy);
-    store(deOut[4] + t, de.yz);
-    store(deOut[5] + t, de.xz);
+    // The scratch slots: whole groups (the arrays have a group's room past the chunk).
+    lanes::store(deOut[0] + t, de.xx);
+    lanes::store(deOut[1] + t, de.yy);
+    lanes::store(deOut[2] + t, de.zz);
+    lanes::store(deOut[3] + t, de.xy);
+    lanes::store(deOut[4] + t, de.yz);
+    lanes::store(deOut[5] + t, de.xz);
     const Mask flagged = lanes::andNot(live, elastic);
     if constexpr (sizeof(T) == sizeof(double)) {
         needsReturn[t] = flagged ? 1 : 0;
@@ -770,12 +784,10 @@ void cellPhase(RockModel& m) {
     double* blockSum = m.cellBlockSums.data();
     const double erodeCrack = erosionCrackThreshold(mat);
     const double erodePlastic = mat.erosionPlasticStrain;
-    constexpr size_t kChunk = 64; // cells of a run per pass (a multiple of the lane width)
 
 #pragma omp parallel for schedule(dynamic, 1)
     for (size_t b = 0; b < nb; ++b) {
         CellPassSums<lanes::VecD> laneSums;
-        CellPassSums<double> sums;
         double dissipated = 0, erosions = 0, returnWork = 0, returns = 0, erodingWork = 0;
         for (size_t ri = blockRuns[b]; ri < blockRuns[b + 1]; ++ri) {
             const CellRun& run = runs[ri];
@@ -783,13 +795,14 @@ void cellPhase(RockModel& m) {
             for (size_t r0 = 0; r0 < run.length; r0 += kChunk) {
                 const size_t count = std::min<size_t>(kChunk, run.length - r0);
                 const size_t e0 = run.first + r0;
-                double de[6][kChunk];
-                uint8_t needsReturn[kChunk];
-                // Pass 1 in lanes of eight cells, then the rest one by one.
+                double de[6][kChunk + lanes::kWidth];
+                uint8_t needsReturn[kChunk + lanes::kWidth];
+                // Pass 1 in lanes of eight cells, the remainder in one masked group.
                 size_t t = 0;
                 for (; t + lanes::kWidth <= count; t += lanes::kWidth)
                     cellPass(c, nodeBase, r0 + t, e0 + t, t, de, needsReturn, laneSums);
-                for (; t < count; ++t) cellPass(c, nodeBase, r0 + t, e0 + t, t, de, needsReturn, sums);
+                if (t < count)
+                    cellPass(c, nodeBase, r0 + t, e0 + t, t, de, needsReturn, laneSums, int(count - t));
                 // Pass 2, one by one: the flagged cells through the full update with its returns.
                 for (t = 0; t < count; ++t) {
                     if (!needsReturn[t]) continue;
@@ -822,10 +835,10 @@ void cellPhase(RockModel& m) {
         }
         double* out = blockSum + kCellSums * b;
         out[0] = dissipated * volume;
-        out[1] = (lanes::sum(laneSums.viscousWork) + sums.viscousWork) * volume;
+        out[1] = lanes::sum(laneSums.viscousWork) * volume;
         out[2] = erosions;
-        out[3] = 0.5 * c.hgK * (lanes::sum(laneSums.hgEnergy) + sums.hgEnergy);
-        out[4] = (lanes::sum(laneSums.aheadWork) + sums.aheadWork + returnWork) * volume;
+        out[3] = 0.5 * c.hgK * lanes::sum(laneSums.hgEnergy);
+        out[4] = (lanes::sum(laneSums.aheadWork) + returnWork) * volume;
         out[5] = returns;
         out[6] = erodingWork * volume;
     }

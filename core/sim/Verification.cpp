@@ -353,6 +353,16 @@ const StabilityCase kJetStability[] = {
          s.rock.voxelSize /= 2;
          s.water.particleSpacing = std::min(s.water.particleSpacing, s.rock.voxelSize / 2.0);
      }},
+    // The case that once ran water trapped under the pick into the Grueneisen pole (JetCut.h,
+    // removedCompressed()).
+    {"stability-jet-coupling1",
+     "the water on the rock's whole time (coupling rate 1), JFP at l = 5 mm, 60 MPa", kStabilityDepth,
+     [](SceneDesc& s) {
+         s.jet.couplingRate = 1.0;
+         s.jet.mode = "JFP";
+         s.jet.distance = 5e-3;
+         s.jet.pressure = 60e6;
+     }},
 };
 
 const StabilityCase* findStability(const std::string& name) {
