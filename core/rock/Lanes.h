@@ -2,8 +2,9 @@
 // Eight-lane vectors for the element loops, as GCC/Clang vector extensions.
 //
 // The kernels are templates over a "lane type": `double` (one cell or node) or `VecD` (eight
-// consecutive ones). The same source then serves the vector body and the scalar remainder of a
-// loop, and the vector code does not depend on the auto-vectoriser. With AVX-512 a VecD is one
+// consecutive ones). The same source then serves the vector body and a scalar path (the index
+// table's loose nodes), the remainder of a loop runs as one masked group (storeFirst), and the
+// vector code does not depend on the auto-vectoriser. With AVX-512 a VecD is one
 // register; without, the compiler splits it. Comparisons give masks (`Mask<T>`), selects are
 // `mask ? a : b`, and `&` combines masks, for both lane types.
 

@@ -666,21 +666,17 @@ constexpr size_t kChunk = 64; // cells of a run per cell pass (a multiple of the
 /// a surface keeps its old stress and is flagged for pass 2; its increment goes to `de` at slot
 /// t. Lanes past `valid` read the cells and nodes after the run's (inside the arrays' padding),
 /// count as not live and store nothing but their scratch slots.
-template <class T>
 [[gnu::always_inline]] inline void cellPass(const CellView& c, const size_t nodeBase[4], size_t r, size_t e,
                                             size_t t, double (*deOut)[kChunk + lanes::kWidth],
-                                            uint8_t* needsReturn, CellPassSums<T>& sums,
+                                            uint8_t* needsReturn, CellPassSums<lanes::VecD>& sums,
                                             int valid = lanes::kWidth) {
+    using T = lanes::VecD;
     using lanes::load;
     const auto store = [valid](auto* p, auto v) { lanes::storeFirst(p, v, valid); };
     using Mask = lanes::MaskOf<T>;
     Mask live;
-    if constexpr (sizeof(T) == sizeof(double)) {
-        live = c.status[e] == static_cast<uint8_t>(CellStatus::Active);
-    } else {
-        for (int l = 0; l < lanes::kWidth; ++l)
-            live[l] = l < valid && c.status[e + l] == static_cast<uint8_t>(CellStatus::Active) ? -1 : 0;
-    }
+    for (int l = 0; l < lanes::kWidth; ++l)
+        live[l] = l < valid && c.status[e + l] == static_cast<uint8_t>(CellStatus::Active) ? -1 : 0;
     const T zero{};
     CellSums<T> k;
     // Local node a = col + 4 dz of cell r sits at nodeBase[col] + r + dz.
@@ -740,11 +736,7 @@ template <class T>
     lanes::store(deOut[4] + t, de.yz);
     lanes::store(deOut[5] + t, de.xz);
     const Mask flagged = lanes::andNot(live, elastic);
-    if constexpr (sizeof(T) == sizeof(double)) {
-        needsReturn[t] = flagged ? 1 : 0;
-    } else {
-        for (int l = 0; l < lanes::kWidth; ++l) needsReturn[t + l] = flagged[l] ? 1 : 0;
-    }
+    for (int l = 0; l < lanes::kWidth; ++l) needsReturn[t + l] = flagged[l] ? 1 : 0;
 }
 
 void cellPhase(RockModel& m) {

@@ -97,8 +97,8 @@ struct Constants {
 };
 
 /// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out. Without Viscous
-/// the pairs carry no artificial viscosity (the walls' pairs: Constants' alpha and beta are zero
-/// there, and the terms are not evaluated).
+/// the pairs carry no artificial viscosity (the walls' pairs: Constants' alpha and beta are not
+/// read).
 template <KernelKind K, bool Masked, bool Viscous>
 [[gnu::always_inline]] inline void addPairs(const Self& s, const Neighbours& n, size_t j, size_t end,
                                             const Constants& k, Sums<VecD>& sum) {
@@ -217,11 +217,9 @@ void WcsphFluid::computeRates() {
     const WaterEos& eos = mParams.eos;
     const double h = mKernel.h;
     const Constants k{mKernel, h, 1.0 / h, 0.01 * h * h, 1e-12 * h * h, mParams.alpha, mParams.beta, mMass};
-    // Water-wall pairs are inviscid: the wall is free-slip (water's own viscosity is negligible at
-    // these Reynolds numbers, and the artificial viscosity of a sliding pair has a normal part
-    // that lifts the film off the wall).
-    Constants kWall = k;
-    kWall.alpha = kWall.beta = 0.0;
+    // Water-wall pairs are inviscid (sumParticle<K, false>): the wall is free-slip (water's own
+    // viscosity is negligible at these Reynolds numbers, and the artificial viscosity of a sliding
+    // pair has a normal part that lifts the film off the wall).
     const bool wendland = mKernel.kind == KernelKind::WendlandC2;
 
     // Sort the water by cell; sort the wall particles within reach into the same cells.
@@ -304,10 +302,9 @@ void WcsphFluid::computeRates() {
         pairs += wendland ? sumParticle<KernelKind::WendlandC2, true>(s, mCells, cell, fluidNb, k, v)
                           : sumParticle<KernelKind::CubicSpline, true>(s, mCells, cell, fluidNb, k, v);
         if (nw > 0)
-            pairs +=
-                wendland
-                    ? sumParticle<KernelKind::WendlandC2, false>(s, mWallCells, cell, wallNb, kWall, vw)
-                    : sumParticle<KernelKind::CubicSpline, false>(s, mWallCells, cell, wallNb, kWall, vw);
+            pairs += wendland
+                         ? sumParticle<KernelKind::WendlandC2, false>(s, mWallCells, cell, wallNb, k, vw)
+                         : sumParticle<KernelKind::CubicSpline, false>(s, mWallCells, cell, wallNb, k, vw);
         // Combine. The work of a water pair is shared by its two particles; that of a wall pair
         // goes to the water particle alone (the wall has no energy), see the header.
         mDrho[i] = k.mass * (lanes::sum(v.drho) + lanes::sum(vw.drho)) -
@@ -327,8 +324,8 @@ void WcsphFluid::computeRates() {
                      wg.vz[w], wg.rho[w], wg.pr[w], wg.c[w],  wg.invRho[w]};
         Sums<VecD> v;
         pairs += wendland
-                     ? sumParticle<KernelKind::WendlandC2, false>(s, mCells, wallCell[w], fluidNb, kWall, v)
-                     : sumParticle<KernelKind::CubicSpline, false>(s, mCells, wallCell[w], fluidNb, kWall, v);
+                     ? sumParticle<KernelKind::WendlandC2, false>(s, mCells, wallCell[w], fluidNb, k, v)
+                     : sumParticle<KernelKind::CubicSpline, false>(s, mCells, wallCell[w], fluidNb, k, v);
         const size_t o = mActive[mWallCells.order()[w]];
         mWallFx[o] = k.mass * k.mass * lanes::sum(v.ax);
         mWallFy[o] = k.mass * k.mass * lanes::sum(v.ay);
