@@ -220,6 +220,8 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
           {"eroded_cells", removed.size()},
           {"eroded_by_tension", rock.erodedByCrack},
           {"voxel_mm", h * 1e3},
+          {"erosion_crack_strain", rock.material.erosionCrackStrain},
+          {"erosion_opening_mm", rock.material.erosionCrackStrain * h * 1e3},
           {"time_step_s", rock.dt},
           {"critical_time_step_s", rock.criticalDt},
           {"bytes_per_cell", double(rockMemoryBytes(rock)) / double(std::max<size_t>(rock.numCells, 1))}}},

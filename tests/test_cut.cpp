@@ -119,6 +119,54 @@ TEST_CASE("a short cut: forces, groove, energy, moving window, threads", "[cut]"
     CHECK(b->pickWork() == a->pickWork());
 }
 
+TEST_CASE("a cut's erosion opening is fixed by the depth, not by the cell", "[cut]") {
+    // rock.erosion_crack_strain holds at the reference edge rock.erosion_reference_depths * d; a cell
+    // of another edge erodes at the same crack opening (strain times edge), as the crack band keeps
+    // G_f. Off (0), and outside a cut, the strain is taken as it is.
+    SceneDesc s = smallCut();
+    s.pick.travel = 1e-3;
+    const double opening = s.rock.erosionCrackStrain * 0.125 * s.pick.depth;
+    for (double cellsPerDepth : {4.0, 6.0, 8.0, 10.0}) {
+        s.rock.voxelSize = s.pick.depth / cellsPerDepth;
+        CutSimulation cut(s);
+        const RockMaterial& m = cut.rock().material;
+        CHECK(m.erosionCrackStrain * s.rock.voxelSize == Approx(opening).epsilon(1e-12));
+        CHECK(erosionCrackThreshold(m) >= m.erosionCrackStrain);
+        // A cell at the depth's reference edge takes the strain exactly.
+        if (cellsPerDepth == 8.0) CHECK(m.erosionCrackStrain == s.rock.erosionCrackStrain);
+    }
+    s.rock.erosionReferenceDepths = 0;
+    s.rock.voxelSize = s.pick.depth / 4.0;
+    CHECK(CutSimulation(s).rock().material.erosionCrackStrain == s.rock.erosionCrackStrain);
+    CHECK(rockMaterialFromScene(SceneDesc().rock, 0.5e-3).erosionCrackStrain ==
+          SceneDesc().rock.erosionCrackStrain);
+}
+
+TEST_CASE("rock.boundary_spring_depths sets the springs' distance, the band's margin by default", "[cut]") {
+    // k = alpha G A / R: the same faces, each spring's stiffness inversely proportional to R.
+    SceneDesc s = smallCut();
+    s.pick.travel = 1e-3;
+    s.rock.bandDepths = 2.0;
+    const CutSimulation byMargin(s);
+    s.rock.springDepths = 2.0;
+    const CutSimulation same(s);
+    s.rock.springDepths = 8.0;
+    const CutSimulation softer(s);
+    const auto& a = byMargin.rock().dashpots;
+    REQUIRE(!a.empty());
+    REQUIRE(same.rock().dashpots.size() == a.size());
+    REQUIRE(softer.rock().dashpots.size() == a.size());
+    size_t sprung = 0;
+    for (size_t n = 0; n < a.size(); ++n)
+        for (int i = 0; i < 3; ++i) {
+            CHECK(same.rock().dashpots[n].k[i] == a[n].k[i]);
+            CHECK(softer.rock().dashpots[n].k[i] == Approx(0.25 * a[n].k[i]).epsilon(1e-12));
+            CHECK(softer.rock().dashpots[n].c[i] == a[n].c[i]); // the dashpots do not change
+            sprung += a[n].k[i] > 0 ? 1 : 0;
+        }
+    CHECK(sprung > 0);
+}
+
 TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load on the rock", "[cut][jet]") {
     SceneDesc none;
     none.jet.mode = "none";

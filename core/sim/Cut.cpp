@@ -178,8 +178,8 @@ void CutSimulation::buildWindow(bool first) {
         return e;
     };
     if (first) {
-        mRock =
-            buildRockModel(cells, rockMaterialFromScene(mScene.rock, h), rockDynamicsFromScene(mScene.rock));
+        mRock = buildRockModel(cells, rockMaterialFromScene(mScene.rock, h, mScene.pick.depth),
+                               rockDynamicsFromScene(mScene.rock));
     } else {
         double storedBefore = 0;
         for (const Dashpot& dp : mRock->dashpots) storedBefore += springEnergy(*mRock, dp);
@@ -190,7 +190,9 @@ void CutSimulation::buildWindow(bool first) {
         mRock->energy.frozen += storedBefore;
     }
     mWindow = w;
-    applyBandBoundary(*mRock, w, mScene.rock.boundary, mScene.rock.bandDepths * mScene.pick.depth);
+    const double springDepths =
+        mScene.rock.springDepths > 0 ? mScene.rock.springDepths : mScene.rock.bandDepths;
+    applyBandBoundary(*mRock, w, mScene.rock.boundary, springDepths * mScene.pick.depth);
     for (Dashpot& dp : mRock->dashpots) {
         const auto it = oldSprings.find(cellKey(mRock->topology.nodeIjk[dp.node]));
         if (it == oldSprings.end()) continue;

@@ -78,6 +78,10 @@ std::vector<ParamSpec> buildTable() {
         real("rock.erosion_crack_strain", "-", 1.0, 0.0, 10.0, incl, M(rock.erosionCrackStrain),
              "a cracked cell is eroded only once its crack strain (opening / cell edge) also reaches this; "
              "0: at rock.erosion_damage alone"),
+        real("rock.erosion_reference_depths", "-", 1.0, 0.0, 10.0, incl, M(rock.erosionReferenceDepths),
+             "in a cut, the cell edge (in cutting depths) at which rock.erosion_crack_strain holds: a cell "
+             "of edge h erodes at the crack opening strain x this x depth, whatever h; 0: the strain as it "
+             "is"),
         real("rock.voxel_mm", "mm", mm, 0.01, 20.0, incl, M(rock.voxelSize), "edge of a rock cell"),
         real("rock.hourglass_coefficient", "-", 1.0, 0.0, 1.0, incl, M(rock.hourglassCoefficient),
              "Flanagan-Belytschko hourglass stiffness, times (lambda + 2 mu) voxel / 8"),
@@ -96,6 +100,9 @@ std::vector<ParamSpec> buildTable() {
              "rock block height (z)"),
         real("rock.band_depths", "-", 1.0, 1.0, 20.0, incl, M(rock.bandDepths),
              "half-width and depth of the active band around the cut, in cutting depths"),
+        real("rock.boundary_spring_depths", "-", 1.0, 0.0, 100.0, incl, M(rock.springDepths),
+             "distance R of the boundary springs (k = alpha G A / R) at the band's faces, in cutting depths; "
+             "0: the band's margin, rock.band_depths"),
 
         real("pick.density", "kg/m^3", 1.0, 100.0, 30000.0, incl, M(pick.density),
              "cemented carbide density"),

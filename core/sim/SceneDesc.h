@@ -29,6 +29,10 @@ struct RockDesc {
     /// A cracked cell erodes only once its crack strain also reaches this (0: at erosionDamage alone), -.
     /// Calibrated on the pick-alone cut (docs/decisions.md, Validation).
     double erosionCrackStrain = 0.05;
+    /// In a cut, the cell edge (in cutting depths) at which erosionCrackStrain holds: a cell of edge h
+    /// erodes at the crack opening erosionCrackStrain * erosionReferenceDepths * d, i.e. at the crack
+    /// strain scaled by that edge over h (0: the strain as it is, whatever h). 1/8 is `fast`'s cell.
+    double erosionReferenceDepths = 0.125;
     double voxelSize = 1.0e-3;          ///< cell edge, m (d / 10 for the default 10 mm cut)
     double hourglassCoefficient = 0.1;  ///< Flanagan-Belytschko stiffness coefficient, -
     double bulkViscosity = 0.06;        ///< linear bulk viscosity coefficient, -
@@ -40,6 +44,9 @@ struct RockDesc {
     double blockHeight = 0.200;         ///< along z, m
     /// Half-width and depth of the active band around the cut path, in cutting depths.
     double bandDepths = 3.0;
+    /// Distance R of the boundary springs k = alpha G A / R at the band's and the window's faces, in
+    /// cutting depths; 0: the band's margin (bandDepths).
+    double springDepths = 0.0;
 };
 
 /// Pick: rigid cemented-carbide cone (DESIGN §1 and §2.2).

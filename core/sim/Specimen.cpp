@@ -6,12 +6,18 @@
 
 namespace jetpick {
 
-RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel) {
+double erosionCrackStrainInCut(const RockDesc& r, double voxel, double cutDepth) {
+    const double reference = r.erosionReferenceDepths * cutDepth;
+    if (reference <= 0.0) return r.erosionCrackStrain;
+    return r.erosionCrackStrain * (reference / voxel);
+}
+
+RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel, double cutDepth) {
     RockMaterial m =
         makeRockMaterial(r.density, r.youngsModulus, r.poissonRatio, r.ucs, r.tensileStrength,
                          r.fractureEnergy, r.frictionAngle, r.dilationAngle, r.residualCohesion,
                          r.softeningPlasticStrain, r.erosionDamage, r.erosionPlasticStrain, voxel);
-    m.erosionCrackStrain = r.erosionCrackStrain;
+    m.erosionCrackStrain = erosionCrackStrainInCut(r, voxel, cutDepth);
     return m;
 }
 
