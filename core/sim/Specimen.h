@@ -30,6 +30,8 @@ RockMaterial rockMaterialFromScene(const RockDesc& rock, double voxel, double cu
 /// the same opening on this edge, so that the criterion does not move with the resolution (as the
 /// crack band keeps G_f). The strain as it is when either is 0.
 double erosionCrackStrainInCut(const RockDesc& rock, double voxel, double cutDepth);
+
+/// Dynamics settings of the rock in a scene (voxel, mass scaling, hourglass, bulk viscosity, safety).
 RockDynamics rockDynamicsFromScene(const RockDesc& rock);
 
 struct SpecimenSample {
