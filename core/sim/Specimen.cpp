@@ -6,18 +6,16 @@
 
 namespace jetpick {
 
-double erosionCrackStrainInCut(const RockDesc& r, double voxel, double cutDepth) {
-    const double reference = r.erosionReferenceDepths * cutDepth;
-    if (reference <= 0.0) return r.erosionCrackStrain;
-    return r.erosionCrackStrain * (reference / voxel);
-}
-
 RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel, double cutDepth) {
     RockMaterial m =
         makeRockMaterial(r.density, r.youngsModulus, r.poissonRatio, r.ucs, r.tensileStrength,
                          r.fractureEnergy, r.frictionAngle, r.dilationAngle, r.residualCohesion,
                          r.softeningPlasticStrain, r.erosionDamage, r.erosionPlasticStrain, voxel);
-    m.erosionCrackStrain = erosionCrackStrainInCut(r, voxel, cutDepth);
+    // In a cut, the strain holds at the reference edge; a cell of edge `voxel` erodes at the same
+    // opening, so the criterion does not move with the resolution (as the crack band keeps G_f).
+    const double reference = r.erosionReferenceDepths * cutDepth;
+    m.erosionCrackStrain =
+        reference > 0.0 ? r.erosionCrackStrain * (reference / voxel) : r.erosionCrackStrain;
     return m;
 }
 

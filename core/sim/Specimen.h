@@ -21,15 +21,10 @@
 namespace jetpick {
 
 /// Material constants of the rock in a scene, for cell edge `voxel` (m). In a cut of depth `cutDepth`
-/// (m; 0 outside a cut) the erosion's crack strain is that of an opening fixed by the depth
-/// (erosionCrackStrainInCut()).
-RockMaterial rockMaterialFromScene(const RockDesc& rock, double voxel, double cutDepth = 0);
-
-/// Crack strain at which a cracked cell of edge `voxel` erodes in a cut of depth `cutDepth`:
+/// (m; 0 outside a cut) a cracked cell erodes at a crack opening fixed by the depth:
 /// rock.erosion_crack_strain at the reference edge rock.erosion_reference_depths * cutDepth, scaled to
-/// the same opening on this edge, so that the criterion does not move with the resolution (as the
-/// crack band keeps G_f). The strain as it is when either is 0.
-double erosionCrackStrainInCut(const RockDesc& rock, double voxel, double cutDepth);
+/// the same opening on this edge (the strain as it is when either is 0).
+RockMaterial rockMaterialFromScene(const RockDesc& rock, double voxel, double cutDepth = 0);
 
 /// Dynamics settings of the rock in a scene (voxel, mass scaling, hourglass, bulk viscosity, safety).
 RockDynamics rockDynamicsFromScene(const RockDesc& rock);
