@@ -142,11 +142,14 @@ TEST_CASE("a cut's erosion opening is fixed by the depth, not by the cell", "[cu
           SceneDesc().rock.erosionCrackStrain);
 }
 
-TEST_CASE("rock.boundary_spring_depths sets the springs' distance, the band's margin by default", "[cut]") {
+TEST_CASE("rock.boundary_spring_depths sets the springs' distance, 8 d by default, 0 the band's margin",
+          "[cut]") {
     // k = alpha G A / R: the same faces, each spring's stiffness inversely proportional to R.
     SceneDesc s = smallCut();
     s.pick.travel = 1e-3;
     s.rock.bandDepths = 2.0;
+    const CutSimulation byDefault(s);
+    s.rock.springDepths = 0.0;
     const CutSimulation byMargin(s);
     s.rock.springDepths = 2.0;
     const CutSimulation same(s);
@@ -162,6 +165,7 @@ TEST_CASE("rock.boundary_spring_depths sets the springs' distance, the band's ma
             CHECK(same.rock().dashpots[n].k[i] == a[n].k[i]);
             CHECK(softer.rock().dashpots[n].k[i] == Approx(0.25 * a[n].k[i]).epsilon(1e-12));
             CHECK(softer.rock().dashpots[n].c[i] == a[n].c[i]); // the dashpots do not change
+            CHECK(byDefault.rock().dashpots[n].k[i] == softer.rock().dashpots[n].k[i]);
             sprung += a[n].k[i] > 0 ? 1 : 0;
         }
     CHECK(sprung > 0);

@@ -101,8 +101,8 @@ std::vector<ParamSpec> buildTable() {
         real("rock.band_depths", "-", 1.0, 1.0, 20.0, incl, M(rock.bandDepths),
              "half-width and depth of the active band around the cut, in cutting depths"),
         real("rock.boundary_spring_depths", "-", 1.0, 0.0, 100.0, incl, M(rock.springDepths),
-             "distance R of the boundary springs (k = alpha G A / R) at the band's faces, in cutting depths; "
-             "0: the band's margin, rock.band_depths"),
+             "distance R of the boundary springs (k = alpha G A / R) at the band's faces, in cutting depths "
+             "(the rock beyond the band); 0: the band's margin, rock.band_depths"),
 
         real("pick.density", "kg/m^3", 1.0, 100.0, 30000.0, incl, M(pick.density),
              "cemented carbide density"),

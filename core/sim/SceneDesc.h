@@ -27,8 +27,8 @@ struct RockDesc {
     double erosionDamage = 0.99;          ///< erode when tensile damage reaches this, -
     double erosionPlasticStrain = 0.2;    ///< erode when equivalent plastic strain reaches this, -
     /// A cracked cell erodes only once its crack strain also reaches this (0: at erosionDamage alone), -.
-    /// Calibrated on the pick-alone cut (docs/decisions.md, Validation).
-    double erosionCrackStrain = 0.05;
+    /// Calibrated on the pick-alone cut with the springs at 8 d (docs/decisions.md, "The band's springs").
+    double erosionCrackStrain = 0.07;
     /// In a cut, the cell edge (in cutting depths) at which erosionCrackStrain holds: a cell of edge h
     /// erodes at the crack opening erosionCrackStrain * erosionReferenceDepths * d, i.e. at the crack
     /// strain scaled by that edge over h (0: the strain as it is, whatever h). 1/8 is `fast`'s cell.
@@ -45,8 +45,9 @@ struct RockDesc {
     /// Half-width and depth of the active band around the cut path, in cutting depths.
     double bandDepths = 3.0;
     /// Distance R of the boundary springs k = alpha G A / R at the band's and the window's faces, in
-    /// cutting depths; 0: the band's margin (bandDepths).
-    double springDepths = 0.0;
+    /// cutting depths; 0: the band's margin (bandDepths). 8 d stands for the rock beyond a narrow band
+    /// (a 2 d band with it is within 5 % of a 5 d band; docs/decisions.md, "The band's springs").
+    double springDepths = 8.0;
 };
 
 /// Pick: rigid cemented-carbide cone (DESIGN §1 and §2.2).
