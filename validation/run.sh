@@ -19,7 +19,7 @@
 #   --jobs N          runs at once, the threads split between them; default 1
 #   --threads N       threads in all; default all cores
 #   --resume          keep the runs that completed and the checks already in DIR
-#   --stability       also run jetpick verify --stability (about 28 minutes on 2 threads)
+#   --stability       also run jetpick verify --stability (22-28 minutes on 2 threads)
 #   --no-checks       skip jetpick verify (the report then says the checks were not run)
 #   --smoke           one case (JCP, 60 MPa, d = 5 mm, 6 mm of cut) and the quick checks: CI's run
 #   --binary PATH     the jetpick to run; default build/jetpick
