@@ -88,6 +88,14 @@ TEST_CASE("validation/paper_table2.toml is the study's parameter set", "[sweep]"
     std::map<std::string, int> modes;
     for (const auto& p : points) ++modes[p.values[0]];
     CHECK(modes == std::map<std::string, int>{{"JCP", 16}, {"JRP", 16}, {"JFP", 64}, {"JSP", 64}});
+    std::map<double, int> depths; // every cut four depths long, each depth a quarter of the runs
+    for (const auto& p : points) {
+        SceneDesc scene;
+        for (size_t i = 0; i < p.overrides.size(); ++i) applyOverride(scene, p.overrides[i], int(i) + 1);
+        CHECK(scene.pick.travel == Approx(4.0 * scene.pick.depth));
+        ++depths[std::round(scene.pick.depth * 1e3)];
+    }
+    CHECK(depths == std::map<double, int>{{5, 40}, {10, 40}, {15, 40}, {20, 40}});
 }
 
 TEST_CASE("validation/distance_study.toml is the study's distance cases", "[sweep]") {
