@@ -46,7 +46,8 @@ struct RockDesc {
     double bandDepths = 3.0;
     /// Distance R of the boundary springs k = alpha G A / R at the band's and the window's faces, in
     /// cutting depths; 0: the band's margin (bandDepths). 8 d stands for the rock beyond a narrow band
-    /// (a 2 d band with it is within 5 % of a 5 d band; docs/decisions.md, "The band's springs").
+    /// (a 2 d band with it is within 5-7 % of a 5 d band at d = 5 and 10 mm, 17 % above it at 20 mm;
+    /// docs/decisions.md, "The band's springs").
     double springDepths = 8.0;
 };
 
