@@ -26,6 +26,13 @@ void writeFile(const fs::path& p, const std::string& text) {
     std::ofstream(p) << text;
 }
 
+/// The built-in default scene with a sweep point's overrides applied, as `--set` applies them.
+SceneDesc sceneOf(const SweepPoint& p) {
+    SceneDesc scene;
+    for (size_t i = 0; i < p.overrides.size(); ++i) applyOverride(scene, p.overrides[i], int(i) + 1);
+    return scene;
+}
+
 double summaryFc(const fs::path& run) {
     std::ifstream in(run / "summary.json");
     const auto s = nlohmann::json::parse(in);
@@ -53,9 +60,7 @@ TEST_CASE("a sweep is the product of its keys, the first varying slowest", "[swe
     CHECK(points[3].values == std::vector<std::string>{"JCP", "25"});
     CHECK(points[5].values == std::vector<std::string>{"JCP", "60"});
     // The overrides are what `--set` takes.
-    SceneDesc s;
-    for (size_t i = 0; i < points[4].overrides.size(); ++i)
-        applyOverride(s, points[4].overrides[i], int(i) + 1);
+    const SceneDesc s = sceneOf(points[4]);
     CHECK(s.jet.mode == "JCP");
     CHECK(s.jet.pressure == Approx(42.5e6));
     CHECK(s.pick.travel == Approx(40e-3));
@@ -90,8 +95,7 @@ TEST_CASE("validation/paper_table2.toml is the study's parameter set", "[sweep]"
     CHECK(modes == std::map<std::string, int>{{"JCP", 16}, {"JRP", 16}, {"JFP", 64}, {"JSP", 64}});
     std::map<double, int> depths; // every cut four depths long, each depth a quarter of the runs
     for (const auto& p : points) {
-        SceneDesc scene;
-        for (size_t i = 0; i < p.overrides.size(); ++i) applyOverride(scene, p.overrides[i], int(i) + 1);
+        const SceneDesc scene = sceneOf(p);
         CHECK(scene.pick.travel == Approx(4.0 * scene.pick.depth));
         ++depths[std::round(scene.pick.depth * 1e3)];
     }
@@ -105,8 +109,7 @@ TEST_CASE("validation/distance_study.toml is the study's distance cases", "[swee
     CHECK(points[0].values == std::vector<std::string>{"JFP", "2"});
     CHECK(points[7].values == std::vector<std::string>{"JSP", "15"});
     for (const auto& p : points) {
-        SceneDesc scene;
-        for (size_t i = 0; i < p.overrides.size(); ++i) applyOverride(scene, p.overrides[i], int(i) + 1);
+        const SceneDesc scene = sceneOf(p);
         CHECK(scene.jet.pressure == Approx(60e6));
         CHECK(scene.pick.depth == Approx(5e-3));
     }
