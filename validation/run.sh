@@ -10,6 +10,8 @@
 #   bash validation/run.sh --fidelity standard      # the forces at the finer preset (many hours)
 #   bash validation/run.sh --smoke --out /tmp/v     # one case, coarse and short, the fast checks (~15 s)
 #   bash validation/run.sh --resume                 # only the runs that did not complete, then the report
+#   bash validation/run.sh --set pick.speed_up=100 --out runs/v100 --report runs/v100/REPORT.md
+#                                                   # every case with a scene key changed (~3 times longer)
 #
 # Options:
 #   --fidelity NAME   preset of every run (coarse, fast, standard, fine); default fast (smoke: coarse)
@@ -23,6 +25,8 @@
 #   --no-checks       skip jetpick verify (the report then says the checks were not run)
 #   --smoke           one case (JCP, 60 MPa, d = 5 mm, 6 mm of cut) and the quick checks: CI's run
 #   --binary PATH     the jetpick to run; default build/jetpick
+#   --set KEY=VALUE   a scene key for every run, the pick-alone runs included (repeatable; over the
+#                     preset, under the cases' own keys); the report lists it
 #
 # Exit codes: 0 when every run completed and every check passed (trends reproduced or not: the
 # report says which), 1 when a check failed, 2 on bad options, 3 when a run failed.
@@ -35,6 +39,7 @@ main() {
 
 fidelity="" repeats=1 out="runs/validation" report="" jobs=1 threads=0 resume=0 stability=0 checks=1 smoke=0
 binary="$root/build/jetpick"
+sets=()
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//' >&2; exit 2; }
 need() { [[ $# -ge 2 && -n "$2" ]] || { echo "validation/run.sh: $1 needs a value" >&2; exit 2; }; }
 while [[ $# -gt 0 ]]; do
@@ -46,6 +51,7 @@ while [[ $# -gt 0 ]]; do
     --jobs) need "$@"; jobs="$2"; shift 2 ;;
     --threads) need "$@"; threads="$2"; shift 2 ;;
     --binary) need "$@"; binary="$2"; shift 2 ;;
+    --set) need "$@"; [[ "$2" == *=* ]] || { echo "validation/run.sh: --set needs KEY=VALUE, not '$2'" >&2; exit 2; }; sets+=("$2"); shift 2 ;;
     --resume) resume=1; shift ;;
     --stability) stability=1; shift ;;
     --no-checks) checks=0; shift ;;
@@ -75,7 +81,8 @@ mkdir -p "$out"
 if [[ $resume == 0 ]]; then rm -rf "$out/study" "$out/grooves_JSP" "$out/grooves_JFP" "$out/verify.json" "$out/stability.json"; fi
 expand_args=(--repeats "$repeats")
 [[ $smoke == 1 ]] && expand_args+=(--smoke)
-"$python" "$root/tools/validation.py" expand "$root/validation/study.toml" "$out/study.toml" "${expand_args[@]}"
+for kv in "${sets[@]}"; do expand_args+=(--set "$kv"); done
+"$python" "$root/tools/validation.py" expand "$root/validation/study.toml" "$out/study.toml" "${expand_args[@]}" || exit 2
 
 # 1. The study's cases. A failed run is marked in results.csv and the report; carry on to the report.
 sweep_args=(--out "$out/study" --fidelity "$fidelity" --jobs "$jobs" --threads "$threads")
@@ -106,9 +113,11 @@ fi
 
 # 4. The report.
 version=$("$binary" --version 2>/dev/null | tail -n 1 || echo unknown)
+set_args="" set_json=""
+for kv in "${sets[@]}"; do set_args+=" --set $kv"; set_json+="${set_json:+, }$("$python" -c 'import json, sys; print(json.dumps(sys.argv[1]))' "$kv")"; done
 cat > "$out/run.json" <<EOF
-{"command": "bash validation/run.sh$([[ $smoke == 1 ]] && echo " --smoke") --fidelity $fidelity --repeats $repeats$([[ $stability == 1 ]] && echo " --stability")",
- "fidelity": "$fidelity", "repeats": $repeats, "version": "$version",
+{"command": "bash validation/run.sh$([[ $smoke == 1 ]] && echo " --smoke") --fidelity $fidelity --repeats $repeats$([[ $stability == 1 ]] && echo " --stability")$set_args",
+ "fidelity": "$fidelity", "repeats": $repeats, "set": [$set_json], "version": "$version",
  "date": "$(date -u +%Y-%m-%dT%H:%M:%SZ)", "machine": "$(nproc) cores, $(uname -m), $(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo)",
  "wall_s": $(($(date +%s) - start + earlier))}
 EOF
