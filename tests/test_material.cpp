@@ -137,6 +137,94 @@ TEST_CASE("Rankine cutoff: single plane closed form and multi-plane corner", "[m
     }
 }
 
+namespace {
+
+/// A stress with the given principal values along a random rotation.
+Sym6 rotatedStress(std::mt19937& rng, const Eigen::Vector3d& values) {
+    std::normal_distribution<double> g(0.0, 1.0);
+    const Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+    const Eigen::Matrix3d r = q.normalized().toRotationMatrix();
+    const Eigen::Matrix3d a = r * values.asDiagonal() * r.transpose();
+    return {a(0, 0), a(1, 1), a(2, 2), a(0, 1), a(1, 2), a(0, 2)};
+}
+
+double stressNorm(const Sym6& s) {
+    return std::sqrt(s.xx * s.xx + s.yy * s.yy + s.zz * s.zz +
+                     2.0 * (s.xy * s.xy + s.yz * s.yz + s.xz * s.xz));
+}
+
+} // namespace
+
+TEST_CASE("largestPrincipal agrees with an eigen-decomposition, and declines close pairs", "[material]") {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int solved = 0, declined = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        // Random states, and states whose two largest principals are 10^-k apart.
+        Sym6 s = randomStress(rng, 10e6);
+        if (trial % 2) {
+            const double top = 5e6 * u(rng), gap = 10e6 * std::pow(10.0, -double(trial % 7));
+            s = rotatedStress(rng, Eigen::Vector3d(top - 10e6 * (1.0 + u(rng)), top - gap, top));
+        }
+        Eigen::Vector3d v, dir;
+        Eigen::Matrix3d vec;
+        principal(s, v, vec);
+        double top, mid, low;
+        if (!largestPrincipal(s, top, mid, low, dir)) {
+            ++declined;
+            // Declined only when the two largest are close.
+            CHECK(v(2) - v(1) < 2e-3 * stressNorm(s));
+            continue;
+        }
+        ++solved;
+        const double scale = stressNorm(s);
+        CHECK(std::abs(top - v(2)) < 1e-12 * scale);
+        CHECK(std::abs(mid - v(1)) < 1e-12 * scale);
+        CHECK(std::abs(low - v(0)) < 1e-12 * scale);
+        CHECK(std::abs(std::abs(dir.dot(vec.col(2))) - 1.0) < 1e-10);
+    }
+    CHECK(solved > 15000);
+    CHECK(declined > 500);
+}
+
+TEST_CASE("Rankine's one-plane closed form gives the general return's answer", "[material]") {
+    const RockMaterial m = studyRock();
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int onePlane = 0, general = 0, returned = 0;
+    for (int trial = 0; trial < 40000; ++trial) {
+        const double strength = 0.5 + u(rng);
+        // Cracks from intact to past full opening, half of them near the full opening's edge.
+        const double crack = m.crackStrainFull * (trial % 2 ? 1.2 * u(rng) : 0.9 + 0.2 * u(rng));
+        // Stresses of the tension cutoff's scale, one plane or several above it.
+        const Sym6 trial0 =
+            trial % 3 ? rotatedStress(rng, Eigen::Vector3d(-20e6 * u(rng), 8e6 * u(rng) - 4e6, 10e6 * u(rng)))
+                      : randomStress(rng, 8e6);
+        Sym6 a = trial0, b = trial0;
+        double crackA = crack, crackB = crack;
+        const bool ra = returnRankine(m, strength, a, crackA);
+        const bool rb = returnRankineGeneral(m, strength, b, crackB);
+        REQUIRE(ra == rb);
+        if (!ra) continue;
+        ++returned;
+        double top, mid, low;
+        Eigen::Vector3d n;
+        const double limit = tensileLimit(m, crack, strength);
+        (largestPrincipal(trial0, top, mid, low, n) && mid <= limit ? onePlane : general)++;
+        const double scale = stressNorm(trial0);
+        CHECK(std::abs(a.xx - b.xx) < 1e-9 * scale);
+        CHECK(std::abs(a.yy - b.yy) < 1e-9 * scale);
+        CHECK(std::abs(a.zz - b.zz) < 1e-9 * scale);
+        CHECK(std::abs(a.xy - b.xy) < 1e-9 * scale);
+        CHECK(std::abs(a.yz - b.yz) < 1e-9 * scale);
+        CHECK(std::abs(a.xz - b.xz) < 1e-9 * scale);
+        CHECK(std::abs(crackA - crackB) < 1e-9 * std::max(crackB - crack, m.crackStrainFull));
+    }
+    CHECK(returned > 20000);
+    CHECK(onePlane > 10000);
+    CHECK(general > 2000);
+}
+
 TEST_CASE("uniaxial strain softening: peak sigma_t, linear softening, energy G_f / h", "[material]") {
     // Material point driven in uniaxial strain along x. Closed form: elastic to sigma_t, then the
     // stress falls linearly with the crack strain to zero at eps_f; dissipated work per volume is

@@ -347,6 +347,115 @@ void addColumn(WcsphFluid& fluid, double r, double len, double gap, double v, do
 
 } // namespace
 
+TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates equal a direct evaluation",
+          "[sph][fluid][wall]") {
+    for (KernelKind kind : {KernelKind::WendlandC2, KernelKind::CubicSpline}) {
+        FluidParams fp;
+        fp.kernel = kind;
+        fp.spacing = 0.1e-3;
+        fp.wallCulling = false;
+        WcsphFluid fluid(fp);
+        // A jittered block of moving water over a plate of walls that slide along x.
+        ParticleSet start = randomBlock(7, fp.spacing, 0.3, 20.0, 23);
+        for (size_t i = 0; i < start.size(); ++i) start.z[i] += 0.4 * fp.spacing;
+        fluid.particles() = start;
+        addPlate(fluid, 0.45e-3, fp.spacing);
+        WallParticles& wall = fluid.wall();
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        for (size_t w = 0; w < wall.size(); ++w) wall.vx[w] = 5.0 + 2.0 * u(rng);
+        fluid.computeRates();
+
+        // The direct answer: every water-wall pair, scalar code, Fluid.h's equations.
+        const Kernel kern(fp.kernel, fp.smoothingRatio * fp.spacing);
+        const double m = fp.eos.rho0 * std::pow(fp.spacing, 3), support2 = 4.0 * kern.h * kern.h;
+        const size_t n = start.size(), nw = wall.size();
+        std::vector<double> pf(n), Pf(n);
+        for (size_t i = 0; i < n; ++i) {
+            pf[i] = fp.eos.pressure(start.rho[i], fp.eos.rho0 * start.energy[i]);
+            Pf[i] = pf[i] / (start.rho[i] * start.rho[i]);
+        }
+        std::vector<double> pw(nw, 0.0), Pw(nw, 0.0), fx(nw, 0.0), fy(nw, 0.0), fz(nw, 0.0);
+        size_t wet = 0;
+        for (size_t w = 0; w < nw; ++w) {
+            double sumPW = 0, sumW = 0;
+            for (size_t i = 0; i < n; ++i) {
+                const double dx = wall.x[w] - start.x[i], dy = wall.y[w] - start.y[i],
+                             dz = wall.z[w] - start.z[i];
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 >= support2) continue;
+                sumPW += pf[i] * kern.value(r2);
+                sumW += kern.value(r2);
+            }
+            if (sumW == 0.0) continue;
+            ++wet;
+            pw[w] = std::max(sumPW / sumW, fp.eos.cavitation);
+            const double rho = fp.eos.densityAt(pw[w]);
+            Pw[w] = pw[w] / (rho * rho);
+            for (size_t i = 0; i < n; ++i) {
+                const double dx = wall.x[w] - start.x[i], dy = wall.y[w] - start.y[i],
+                             dz = wall.z[w] - start.z[i];
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 >= support2) continue;
+                const double coef = m * m * (Pw[w] + Pf[i]) * kern.gradientFactor(r2);
+                fx[w] -= coef * dx;
+                fy[w] -= coef * dy;
+                fz[w] -= coef * dz;
+            }
+        }
+        REQUIRE(wet > 20);
+        REQUIRE(wet < nw); // some walls dry: they must carry no force
+        double worstP = 0, scaleP = 0, worstF = 0, scaleF = 0;
+        for (size_t w = 0; w < nw; ++w) {
+            worstP = std::max(worstP, std::abs(fluid.wallPressure()[w] - pw[w]));
+            scaleP = std::max(scaleP, std::abs(pw[w]));
+            worstF =
+                std::max({worstF, std::abs(fluid.wallForceX()[w] - fx[w]),
+                          std::abs(fluid.wallForceY()[w] - fy[w]), std::abs(fluid.wallForceZ()[w] - fz[w])});
+            scaleF = std::max({scaleF, std::abs(fx[w]), std::abs(fy[w]), std::abs(fz[w])});
+        }
+        CHECK(scaleF > 0);
+        CHECK(worstP < 1e-11 * scaleP);
+        CHECK(worstF < 1e-11 * scaleF);
+
+        // The water's rates: its own pairs (directRates) plus the inviscid wall pairs.
+        DirectRates direct = directRates(start, fp);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t w = 0; w < nw; ++w) {
+                const double dx = start.x[i] - wall.x[w], dy = start.y[i] - wall.y[w],
+                             dz = start.z[i] - wall.z[w];
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 >= support2) continue;
+                const double f = kern.gradientFactor(r2);
+                const double vdotx = (start.vx[i] - wall.vx[w]) * dx + (start.vy[i] - wall.vy[w]) * dy +
+                                     (start.vz[i] - wall.vz[w]) * dz;
+                const double coef = m * (Pf[i] + Pw[w]) * f;
+                direct.ax[i] -= coef * dx;
+                direct.ay[i] -= coef * dy;
+                direct.az[i] -= coef * dz;
+                direct.drho[i] += m * vdotx * f;
+                direct.de[i] += coef * vdotx;
+            }
+        const std::vector<size_t> from = matchByPosition(fluid.particles(), start);
+        double worstA = 0, scaleA = 0, worstRho = 0, scaleRho = 0, worstE = 0, scaleE = 0;
+        for (size_t k = 0; k < from.size(); ++k) {
+            const size_t i = from[k];
+            worstA = std::max({worstA, std::abs(fluid.accelerationX()[k] - direct.ax[i]),
+                               std::abs(fluid.accelerationY()[k] - direct.ay[i]),
+                               std::abs(fluid.accelerationZ()[k] - direct.az[i])});
+            scaleA =
+                std::max({scaleA, std::abs(direct.ax[i]), std::abs(direct.ay[i]), std::abs(direct.az[i])});
+            worstRho = std::max(worstRho, std::abs(fluid.densityRate()[k] - direct.drho[i]));
+            scaleRho = std::max(scaleRho, std::abs(direct.drho[i]));
+            worstE = std::max(worstE, std::abs(fluid.energyRate()[k] - direct.de[i]));
+            scaleE = std::max(scaleE, std::abs(direct.de[i]));
+        }
+        CHECK(worstA < 1e-11 * scaleA);
+        CHECK(worstRho < 1e-11 * scaleRho);
+        CHECK(worstE < 1e-11 * scaleE);
+    }
+}
+
 TEST_CASE("water on a wall: the wall's force is the water's momentum change, and no water passes",
           "[sph][wall]") {
     FluidParams fp;

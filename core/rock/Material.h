@@ -211,9 +211,57 @@ inline void principal(const Sym6& s, Eigen::Vector3d& values, Eigen::Matrix3d& v
     vectors = eig.eigenvectors();
 }
 
-/// Rankine tension cutoff with linear crack-band softening. Updates `s` and `crack`; returns true
-/// when the stress was returned.
-inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, double& crack) {
+/// The largest principal stress of `s` (`top`), its direction and the other two (`mid` >= `low`),
+/// without an eigen-decomposition, when the largest stands apart from the middle one (by more
+/// than 1e-3 of sqrt(J2)); false otherwise. Newton's method on the deviator's characteristic
+/// polynomial t^3 - J2 t - J3 finds the largest root (three or four steps from the start below);
+/// the other two are the roots of the quadratic left over. The direction is the largest cross product of two
+/// rows of s - top I.
+inline bool largestPrincipal(const Sym6& s, double& top, double& mid, double& low, Eigen::Vector3d& dir) {
+    const double p = trace(s) / 3.0;
+    const double a = s.xx - p, b = s.yy - p, c = s.zz - p;
+    const double xy2 = s.xy * s.xy, yz2 = s.yz * s.yz, xz2 = s.xz * s.xz;
+    const double J2 = 0.5 * (a * a + b * b + c * c) + xy2 + yz2 + xz2;
+    const double J3 = a * b * c + 2.0 * s.xy * s.yz * s.xz - a * yz2 - b * xz2 - c * xy2;
+    if (!(J2 > 0.0) || !std::isfinite(J2)) return false;
+    const double scale = std::sqrt(J2);
+    // The root is 2 sqrt(J2 / 3) cos(acos(r) / 3), r = (J3 / 2) (3 / J2)^(3/2): start from a cubic
+    // fit of that cosine in sqrt((1 + r) / 2) (within 1.5e-4 over [-1, 1]), kept right of the
+    // polynomial's maximum at sqrt(J2 / 3), from where Newton's method cannot go astray.
+    const double r = std::clamp(1.5 * std::sqrt(3.0) * J3 / (J2 * scale), -1.0, 1.0);
+    const double w = std::sqrt(0.5 * (1.0 + r));
+    const double fit = ((0.02083459 * w - 0.09510519) * w + 0.57423697) * w + 0.50014411;
+    double t = 2.0 * std::sqrt(J2 / 3.0) * std::max(fit, 0.5005);
+    bool converged = false;
+    double last = 0;
+    for (int it = 0; it < 60 && !converged; ++it) {
+        const double step = ((t * t - J2) * t - J3) / (3.0 * t * t - J2);
+        t -= step;
+        // Done below round-off, or when the steps stop shrinking at round-off's scale.
+        converged = std::abs(step) <= 1e-15 * scale ||
+                    (it > 0 && std::abs(step) >= std::abs(last) && std::abs(step) < 1e-9 * scale);
+        last = step;
+    }
+    const double rest = std::sqrt(std::max(4.0 * J2 - 3.0 * t * t, 0.0));
+    const double second = 0.5 * (rest - t);
+    if (!converged || t - second < 1e-3 * scale) return false;
+    const Eigen::Vector3d r0(a - t, s.xy, s.xz), r1(s.xy, b - t, s.yz), r2(s.xz, s.yz, c - t);
+    const Eigen::Vector3d c01 = r0.cross(r1), c02 = r0.cross(r2), c12 = r1.cross(r2);
+    const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
+    const Eigen::Vector3d& best = n01 >= n02 ? (n01 >= n12 ? c01 : c12) : (n02 >= n12 ? c02 : c12);
+    const double norm2 = std::max({n01, n02, n12});
+    if (!(norm2 > 0.0)) return false;
+    dir = best / std::sqrt(norm2);
+    top = p + t;
+    mid = p + second;
+    low = p - 0.5 * (rest + t);
+    return true;
+}
+
+/// Rankine tension cutoff with linear crack-band softening, the general case: the eigen-
+/// decomposition and the active set of principal directions. Updates `s` and `crack`; returns
+/// true when the stress was returned.
+inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s, double& crack) {
     const double limit = tensileLimit(m, crack, strength);
     if (principalsAtMost(s, limit * (1.0 + 1.0e-12))) return false;
     Eigen::Vector3d sig;
@@ -284,6 +332,45 @@ inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, doubl
     s.xy = a(0, 1);
     s.yz = a(1, 2);
     s.xz = a(0, 2);
+    return true;
+}
+
+/// Rankine tension cutoff with linear crack-band softening. Updates `s` and `crack`; returns true
+/// when the stress was returned. One plane open (the largest principal stress alone above the
+/// limit, before and after the return), the common case, in closed form: the return is
+/// d (C n n) with n the plane's normal, d = (sigma_top - limit) / (lambda + 2G + h), that is
+/// s - lambda d I - 2G d n n^T, and the crack opens by d. Anything else goes to
+/// returnRankineGeneral, which gives the same answer for this case (a test checks it).
+inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, double& crack) {
+    const double limit = tensileLimit(m, crack, strength);
+    if (principalsAtMost(s, limit * (1.0 + 1.0e-12))) return false;
+    double top, mid, low;
+    Eigen::Vector3d n;
+    if (!largestPrincipal(s, top, mid, low, n) || mid > limit)
+        return returnRankineGeneral(m, strength, s, crack);
+    if (top <= limit * (1.0 + 1.0e-12)) return false;
+    const double lam = m.lambda, c11 = m.pWaveModulus, g2 = c11 - lam;
+    double target = limit;
+    double slope = crack < m.crackStrainFull ? -strength * m.tensileStrength / m.crackStrainFull : 0.0;
+    if (!(c11 + slope > 0.0)) return returnRankineGeneral(m, strength, s, crack);
+    double d = (top - target) / (c11 + slope);
+    if (slope != 0.0 && crack + d > m.crackStrainFull) {
+        // Softening would pass full damage: the crack is open, it carries no tension.
+        target = 0.0;
+        slope = 0.0;
+        d = top / c11;
+    }
+    // The other two planes stay shut (low <= mid).
+    if (mid - lam * d > (target + slope * d) * (1.0 + 1.0e-12) + 1.0e-9)
+        return returnRankineGeneral(m, strength, s, crack);
+    const double iso = lam * d, dev = g2 * d;
+    s.xx -= iso + dev * n(0) * n(0);
+    s.yy -= iso + dev * n(1) * n(1);
+    s.zz -= iso + dev * n(2) * n(2);
+    s.xy -= dev * n(0) * n(1);
+    s.yz -= dev * n(1) * n(2);
+    s.xz -= dev * n(0) * n(2);
+    crack += d;
     return true;
 }
 

@@ -97,8 +97,8 @@ struct Constants {
 };
 
 /// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out. Without Viscous
-/// the pairs carry no artificial viscosity (the walls' pairs: Constants' alpha and beta are not
-/// read).
+/// the pairs carry no artificial viscosity and no density diffusion: the walls' pairs (a wall
+/// particle has no volume; Constants' alpha and beta are not read).
 template <KernelKind K, bool Masked, bool Viscous>
 [[gnu::always_inline]] inline void addPairs(const Self& s, const Neighbours& n, size_t j, size_t end,
                                             const Constants& k, Sums<VecD>& sum) {
@@ -121,9 +121,9 @@ template <KernelKind K, bool Masked, bool Viscous>
     const T dvx = s.vx - lanes::load<T>(n.vx + j), dvy = s.vy - lanes::load<T>(n.vy + j),
             dvz = s.vz - lanes::load<T>(n.vz + j);
     const T vdotx = dvx * dx + dvy * dy + dvz * dz;
-    const T rhoj = lanes::load<T>(n.rho + j);
     sum.drho += vdotx * f;
-    sum.diffusion += lanes::load<T>(n.vol + j) * (rhoj - s.rho) * f;
+    if constexpr (Viscous)
+        sum.diffusion += lanes::load<T>(n.vol + j) * (lanes::load<T>(n.rho + j) - s.rho) * f;
     T coef = s.pr + lanes::load<T>(n.pr + j);
     if constexpr (Viscous) {
         const T soft = lanes::rsqrt(T(r2 + k.eta2));
@@ -164,12 +164,20 @@ size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const
     return pairs;
 }
 
-/// The Shepard sums of the water around a wall particle at (x, y, z): sum_f p_f W and sum_f W,
-/// eight lanes at a time; `pressure` is padded like the gathered arrays.
+/// What the water around a wall particle gives it, in one pass over its neighbours: the Shepard
+/// sums of the pressure, sum_f p_f W and sum_f W, and the two parts of the pair forces' sum,
+/// sum_f F x and sum_f P_f F x (x the wall's position less the water's, F the kernel's gradient
+/// factor, P = p / rho^2). The wall's own P is known only after the Shepard average; the force
+/// of a pair is (P_w + P_f) F x, so the sum is P_w times the first part plus the second.
+struct WallSums {
+    double pw = 0, w = 0;
+    std::array<double, 3> fx{}, pfx{};
+};
+
 template <KernelKind K>
-void shepardSums(const Kernel& kernel, const CellList& cells, uint32_t cell, double x, double y, double z,
-                 const Neighbours& n, const double* pressure, double& sumPW, double& sumW) {
-    VecD pw{}, w{};
+WallSums wallSums(const Kernel& kernel, const CellList& cells, uint32_t cell, double x, double y, double z,
+                  const Neighbours& n, const double* pressure) {
+    VecD pw{}, w{}, ax{}, ay{}, az{}, bx{}, by{}, bz{};
     const double invH = 1.0 / kernel.h, tiny = 1e-12 * kernel.h * kernel.h;
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t last = range[1];
@@ -178,15 +186,28 @@ void shepardSums(const Kernel& kernel, const CellList& cells, uint32_t cell, dou
                        dz = z - lanes::load<VecD>(n.z + j);
             const VecD r2 = dx * dx + dy * dy + dz * dz;
             if (!lanes::anyLess(r2, kernel.support2)) continue;
-            VecD value = kernel.valueAt<K>(VecD(r2 * lanes::rsqrt(VecD(r2 + tiny)) * invH));
+            const VecD q = r2 * lanes::rsqrt(VecD(r2 + tiny)) * invH;
             const VecD lane = {0, 1, 2, 3, 4, 5, 6, 7};
-            value = lane + double(j) < double(last) ? value : VecD{};
+            const auto inside = lane + double(j) < double(last);
+            const VecD value = inside ? kernel.valueAt<K>(q) : VecD{};
+            const VecD f = inside ? kernel.gradientFactorAt<K>(q) : VecD{};
             pw += lanes::load<VecD>(pressure + j) * value;
             w += value;
+            const VecD pf = lanes::load<VecD>(n.pr + j) * f;
+            ax += f * dx;
+            ay += f * dy;
+            az += f * dz;
+            bx += pf * dx;
+            by += pf * dy;
+            bz += pf * dz;
         }
     }
-    sumPW = lanes::sum(pw);
-    sumW = lanes::sum(w);
+    WallSums out;
+    out.pw = lanes::sum(pw);
+    out.w = lanes::sum(w);
+    out.fx = {lanes::sum(ax), lanes::sum(ay), lanes::sum(az)};
+    out.pfx = {lanes::sum(bx), lanes::sum(by), lanes::sum(bz)};
+    return out;
 }
 
 } // namespace
@@ -258,37 +279,43 @@ void WcsphFluid::computeRates() {
     mMaxSound = maxSound;
     const Neighbours fluidNb = view(g.x, g.y, g.z, g.vx, g.vy, g.vz, g.rho, g.vol, g.pr, g.c, g.invRho);
 
-    // Fetch the walls: the Shepard average of the water's pressure around each (Adami et al.).
+    // Fetch the walls: the Shepard average of the water's pressure around each (Adami et al.),
+    // and, in the same pass, the water's force on each: the same pair terms as the water's loop
+    // below from the wall's side, so that the force on the wall is the opposite of the force on the
+    // water, pair by pair (to round-off: the wall's sum is factored, see WallSums).
     Gathered& wg = mWallG;
     wg.resize(nw);
-    std::vector<double> wallP(nw, 0.0);
-    std::vector<uint8_t> wet(nw, 0); // any water within the support
-#pragma omp parallel for schedule(dynamic, 256)
+    for (std::vector<double>* r : {&mWallFx, &mWallFy, &mWallFz, &mWallP}) r->assign(mWall.size(), 0.0);
+    const double mass2 = k.mass * k.mass;
+    size_t wallPairs = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : wallPairs)
     for (size_t w = 0; w < nw; ++w) {
         const size_t o = mActive[mWallCells.order()[w]];
-        double sumPW = 0, sumW = 0;
-        if (wendland)
-            shepardSums<KernelKind::WendlandC2>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o],
-                                                mWall.z[o], fluidNb, mPressurePadded.data(), sumPW, sumW);
-        else
-            shepardSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o],
-                                                 mWall.z[o], fluidNb, mPressurePadded.data(), sumPW, sumW);
-        wet[w] = sumW > 0.0;
-        const double pw = sumW > 0.0 ? std::max(sumPW / sumW, eos.cavitation) : 0.0;
-        const double rho = sumW > 0.0 ? eos.densityAt(pw) : eos.rho0;
-        wallP[w] = pw;
+        const WallSums sums =
+            wendland ? wallSums<KernelKind::WendlandC2>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o],
+                                                        mWall.z[o], fluidNb, mPressurePadded.data())
+                     : wallSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o],
+                                                         mWall.z[o], fluidNb, mPressurePadded.data());
+        const bool wet = sums.w > 0.0; // any water within the support
+        const double pw = wet ? std::max(sums.pw / sums.w, eos.cavitation) : 0.0;
+        const double rho = wet ? eos.densityAt(pw) : eos.rho0;
         // Volume 0: no density diffusion across a wall.
         // The sound speed of a wall particle enters only the artificial viscosity, which is off
         // on water-wall pairs: the reference one does.
         wg.set(w, mWall.x[o], mWall.y[o], mWall.z[o], mWall.vx[o], mWall.vy[o], mWall.vz[o], rho, 0.0, pw,
                eos.c);
+        if (!wet) continue; // no water within reach: no force
+        for (const auto& range : mCells.neighbourRanges(wallCell[w])) wallPairs += range[1] - range[0];
+        const double pwall = wg.pr[w];
+        mWallFx[o] = -mass2 * (pwall * sums.fx[0] + sums.pfx[0]);
+        mWallFy[o] = -mass2 * (pwall * sums.fx[1] + sums.pfx[1]);
+        mWallFz[o] = -mass2 * (pwall * sums.fx[2] + sums.pfx[2]);
+        mWallP[o] = pw;
     }
     const Neighbours wallNb =
         view(wg.x, wg.y, wg.z, wg.vx, wg.vy, wg.vz, wg.rho, wg.vol, wg.pr, wg.c, wg.invRho);
 
-    // Reset outputs.
     for (std::vector<double>* r : {&mAx, &mAy, &mAz, &mDrho, &mDe}) r->resize(n); // each written below
-    for (std::vector<double>* r : {&mWallFx, &mWallFy, &mWallFz, &mWallP}) r->assign(mWall.size(), 0.0);
 
     // Loop over the water: each particle sums its water and wall neighbours, eight lanes at a time.
     const double diffusionScale = 2.0 * mParams.delta * h * eos.c;
@@ -315,23 +342,7 @@ void WcsphFluid::computeRates() {
         mDe[i] = k.mass * (0.5 * lanes::sum(v.de) + lanes::sum(vw.de));
     }
 
-    // Loop over the walls: the same pair terms from the wall's side, so that the force on the
-    // wall is the opposite of the force on the water, pair by pair.
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
-    for (size_t w = 0; w < nw; ++w) {
-        if (!wet[w]) continue; // no water within reach: no force
-        const Self s{wg.x[w],  wg.y[w],   wg.z[w],  wg.vx[w], wg.vy[w],
-                     wg.vz[w], wg.rho[w], wg.pr[w], wg.c[w],  wg.invRho[w]};
-        Sums<VecD> v;
-        pairs += wendland
-                     ? sumParticle<KernelKind::WendlandC2, false>(s, mCells, wallCell[w], fluidNb, k, v)
-                     : sumParticle<KernelKind::CubicSpline, false>(s, mCells, wallCell[w], fluidNb, k, v);
-        const size_t o = mActive[mWallCells.order()[w]];
-        mWallFx[o] = k.mass * k.mass * lanes::sum(v.ax);
-        mWallFy[o] = k.mass * k.mass * lanes::sum(v.ay);
-        mWallFz[o] = k.mass * k.mass * lanes::sum(v.az);
-        mWallP[o] = wallP[w];
-    }
+    pairs += wallPairs;
     mPairs = pairs;
     if (!eos.needsEnergy()) std::fill(mDe.begin(), mDe.end(), 0.0);
 }
