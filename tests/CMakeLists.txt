@@ -48,5 +48,8 @@ endif()
 add_test(NAME validation-report
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/check_validation_report.py ${CMAKE_SOURCE_DIR}/tools
                  ${CMAKE_SOURCE_DIR}/validation/reference.json)
+add_test(NAME validation-set
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/check_validation_set.py ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:jetpick> ${CMAKE_CURRENT_BINARY_DIR}/validation_set)
 add_test(NAME validation-smoke
          COMMAND bash -c "bash '${CMAKE_SOURCE_DIR}/validation/run.sh' --smoke --threads 2 --binary '$<TARGET_FILE:jetpick>' --out '${CMAKE_CURRENT_BINARY_DIR}/validation_smoke' && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/tests/check_validation_smoke.py' '${CMAKE_CURRENT_BINARY_DIR}/validation_smoke'")
