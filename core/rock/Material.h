@@ -214,9 +214,9 @@ inline void principal(const Sym6& s, Eigen::Vector3d& values, Eigen::Matrix3d& v
 /// The largest principal stress of `s` (`top`), its direction and the other two (`mid` >= `low`),
 /// without an eigen-decomposition, when the largest stands apart from the middle one (by more
 /// than 1e-3 of sqrt(J2)); false otherwise. Newton's method on the deviator's characteristic
-/// polynomial t^3 - J2 t - J3 finds the largest root (three or four steps from the start below);
-/// the other two are the roots of the quadratic left over. The direction is the largest cross product of two
-/// rows of s - top I.
+/// polynomial t^3 - J2 t - J3 finds the largest root (four steps on average from the start
+/// below); the other two are the roots of the quadratic left over. The direction is the largest
+/// cross product of two rows of s - top I.
 inline bool largestPrincipal(const Sym6& s, double& top, double& mid, double& low, Eigen::Vector3d& dir) {
     const double p = trace(s) / 3.0;
     const double a = s.xx - p, b = s.yy - p, c = s.zz - p;
@@ -227,7 +227,8 @@ inline bool largestPrincipal(const Sym6& s, double& top, double& mid, double& lo
     const double scale = std::sqrt(J2);
     // The root is 2 sqrt(J2 / 3) cos(acos(r) / 3), r = (J3 / 2) (3 / J2)^(3/2): start from a cubic
     // fit of that cosine in sqrt((1 + r) / 2) (within 1.5e-4 over [-1, 1]), kept right of the
-    // polynomial's maximum at sqrt(J2 / 3), from where Newton's method cannot go astray.
+    // polynomial's local minimum at sqrt(J2 / 3). There the polynomial is convex and increasing:
+    // from left of the root the first step lands right of it, from where the steps fall to it.
     const double r = std::clamp(1.5 * std::sqrt(3.0) * J3 / (J2 * scale), -1.0, 1.0);
     const double w = std::sqrt(0.5 * (1.0 + r));
     const double fit = ((0.02083459 * w - 0.09510519) * w + 0.57423697) * w + 0.50014411;
