@@ -238,6 +238,9 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
         } catch (const NumericalError& e) {
             CHECK(std::string(e.what()).find("time step collapsed") != std::string::npos);
             CHECK(std::string(e.what()).find("1e+08 m/s") != std::string::npos);
+            // and the particle that limits the step, with what surrounds it
+            CHECK(std::string(e.what()).find("the most accelerated") != std::string::npos);
+            CHECK(std::string(e.what()).find("rock-wall and") != std::string::npos);
         }
     }
 
