@@ -256,6 +256,28 @@ std::vector<size_t> matchByPosition(const ParticleSet& sorted, const ParticleSet
     return out;
 }
 
+/// Checks the fluid's rates (its particles sorted by cell) against a direct answer for `start`
+/// (in the original order) to 1e-11 of each rate's largest value.
+void checkRatesAgainst(WcsphFluid& fluid, const ParticleSet& start, const DirectRates& direct) {
+    const std::vector<size_t> from = matchByPosition(fluid.particles(), start);
+    double worstA = 0, scaleA = 0, worstRho = 0, scaleRho = 0, worstE = 0, scaleE = 0;
+    for (size_t k = 0; k < from.size(); ++k) {
+        const size_t i = from[k];
+        worstA = std::max({worstA, std::abs(fluid.accelerationX()[k] - direct.ax[i]),
+                           std::abs(fluid.accelerationY()[k] - direct.ay[i]),
+                           std::abs(fluid.accelerationZ()[k] - direct.az[i])});
+        scaleA = std::max({scaleA, std::abs(direct.ax[i]), std::abs(direct.ay[i]), std::abs(direct.az[i])});
+        worstRho = std::max(worstRho, std::abs(fluid.densityRate()[k] - direct.drho[i]));
+        scaleRho = std::max(scaleRho, std::abs(direct.drho[i]));
+        worstE = std::max(worstE, std::abs(fluid.energyRate()[k] - direct.de[i]));
+        scaleE = std::max(scaleE, std::abs(direct.de[i]));
+    }
+    CHECK(scaleA > 0);
+    CHECK(worstA < 1e-11 * scaleA);
+    CHECK(worstRho < 1e-11 * scaleRho);
+    CHECK(worstE < 1e-11 * scaleE);
+}
+
 } // namespace
 
 TEST_CASE("SPH rates equal a direct O(N^2) evaluation of the equations", "[sph][fluid]") {
@@ -269,24 +291,7 @@ TEST_CASE("SPH rates equal a direct O(N^2) evaluation of the equations", "[sph][
         fluid.particles() = start;
         fluid.computeRates();
         const DirectRates direct = directRates(start, fp);
-        const std::vector<size_t> from = matchByPosition(fluid.particles(), start);
-        double worstA = 0, scaleA = 0, worstRho = 0, scaleRho = 0, worstE = 0, scaleE = 0;
-        for (size_t k = 0; k < from.size(); ++k) {
-            const size_t i = from[k];
-            worstA = std::max({worstA, std::abs(fluid.accelerationX()[k] - direct.ax[i]),
-                               std::abs(fluid.accelerationY()[k] - direct.ay[i]),
-                               std::abs(fluid.accelerationZ()[k] - direct.az[i])});
-            scaleA =
-                std::max({scaleA, std::abs(direct.ax[i]), std::abs(direct.ay[i]), std::abs(direct.az[i])});
-            worstRho = std::max(worstRho, std::abs(fluid.densityRate()[k] - direct.drho[i]));
-            scaleRho = std::max(scaleRho, std::abs(direct.drho[i]));
-            worstE = std::max(worstE, std::abs(fluid.energyRate()[k] - direct.de[i]));
-            scaleE = std::max(scaleE, std::abs(direct.de[i]));
-        }
-        CHECK(scaleA > 0);
-        CHECK(worstA < 1e-11 * scaleA);
-        CHECK(worstRho < 1e-11 * scaleRho);
-        CHECK(worstE < 1e-11 * scaleE);
+        checkRatesAgainst(fluid, start, direct);
     }
 }
 
@@ -436,23 +441,7 @@ TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates
                 direct.drho[i] += m * vdotx * f;
                 direct.de[i] += coef * vdotx;
             }
-        const std::vector<size_t> from = matchByPosition(fluid.particles(), start);
-        double worstA = 0, scaleA = 0, worstRho = 0, scaleRho = 0, worstE = 0, scaleE = 0;
-        for (size_t k = 0; k < from.size(); ++k) {
-            const size_t i = from[k];
-            worstA = std::max({worstA, std::abs(fluid.accelerationX()[k] - direct.ax[i]),
-                               std::abs(fluid.accelerationY()[k] - direct.ay[i]),
-                               std::abs(fluid.accelerationZ()[k] - direct.az[i])});
-            scaleA =
-                std::max({scaleA, std::abs(direct.ax[i]), std::abs(direct.ay[i]), std::abs(direct.az[i])});
-            worstRho = std::max(worstRho, std::abs(fluid.densityRate()[k] - direct.drho[i]));
-            scaleRho = std::max(scaleRho, std::abs(direct.drho[i]));
-            worstE = std::max(worstE, std::abs(fluid.energyRate()[k] - direct.de[i]));
-            scaleE = std::max(scaleE, std::abs(direct.de[i]));
-        }
-        CHECK(worstA < 1e-11 * scaleA);
-        CHECK(worstRho < 1e-11 * scaleRho);
-        CHECK(worstE < 1e-11 * scaleE);
+        checkRatesAgainst(fluid, start, direct);
     }
 }
 
