@@ -165,6 +165,15 @@ TEST_CASE("jetpick sweep: runs, pick-alone baselines, decrease rates, --resume",
     CHECK(fs::exists(dir / "out" / "runs" / "run-0001" / "summary.json"));
     CHECK(readCsv(dir / "out" / "results.csv").size() == 2);
 
+    // A completed run whose scene the sweep file has changed since is run again on --resume: here
+    // run-0002's jet, JCP then JFP (the pick alone, run-0001, is the same scene and stays).
+    writeFile(dir / "s.toml", kTiny + "[vary]\n\"jet.mode\" = [\"none\", \"JFP\"]\n");
+    const auto aloneWritten = fs::last_write_time(dir / "out" / "runs" / "run-0001" / "summary.json");
+    REQUIRE(shell(sweep + " --resume") == 0);
+    CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0001" / "summary.json") == aloneWritten);
+    CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0002" / "summary.json") != written);
+    CHECK(readCsv(dir / "out" / "results.csv").at(1).at("mode") == "JFP");
+
     // Jets without a pick-alone run of their scene get one added, shared by equal scenes.
     writeFile(dir / "jets.toml",
               kTiny + "[vary]\n\"jet.mode\" = [\"JCP\", \"JFP\"]\n\"jet.pressure_MPa\" = [25, 40]\n");
