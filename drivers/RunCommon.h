@@ -1,6 +1,7 @@
 #pragma once
 // What the run drivers share: exit codes, the run folder context and the JSON of common records.
 
+#include "SceneFile.h"
 #include "rock/RockModel.h"
 #include "sim/SceneDesc.h"
 
@@ -25,6 +26,13 @@ struct RunContext {
     std::chrono::steady_clock::time_point wallStart;
     std::string fidelity = "custom"; ///< the preset's name, or "custom"
 };
+
+/// The text of a run folder's scene.resolved.toml: the scene as the run resolved it. `jetpick
+/// run` writes it; `sweep --resume` compares it with the scene a run would have now.
+inline std::string resolvedSceneText(const SceneDesc& scene) {
+    return "# Resolved scene of this run (defaults + file + overrides), in file units.\n" +
+           sceneToToml(scene, false);
+}
 
 /// UTC time as 2026-12-12T10:00:00Z.
 inline std::string isoTime(std::chrono::system_clock::time_point t) {

@@ -29,19 +29,17 @@ struct SweepRun {
     std::vector<std::string> values; ///< the swept values ("" for an added baseline)
     int baselineOf = -1;             ///< index of its pick-alone run; -1 without a jet
     std::string sceneText;           ///< base scene and overrides, resolved, without the preset
-    std::string resolvedText;        ///< the scene the run resolves to, preset included
+    std::string resolvedText;        ///< its scene.resolved.toml: the scene with the preset
 };
 
 /// A run that completed on the scene it would run now: --resume keeps it. A run folder whose
 /// scene.resolved.toml differs (the sweep file, its base scene or the preset changed since) is
 /// run again.
-bool completedAsPlanned(const std::string& dir, const SweepRun& r) {
-    if (!runCompleted(dir)) return false;
-    std::ifstream in(dir + "/scene.resolved.toml");
-    std::string line, text;
-    std::getline(in, line); // the header comment
-    for (std::string l; std::getline(in, l);) text += l + "\n";
-    return text == r.resolvedText;
+bool sceneAsPlanned(const std::string& dir, const SweepRun& r) {
+    std::ifstream in(dir + "/scene.resolved.toml", std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return in && text.str() == r.resolvedText;
 }
 
 /// What decides a run's pick-alone twin: the scene with the water and the jet left out.
@@ -156,7 +154,7 @@ int sweepCommand(const SweepOptions& opt) {
                 scene = resolveScene(base, r.sets, opt.fidelity);
                 validateScene(scene, opt.file);
                 r.sceneText = sceneToToml(resolveScene(base, r.sets, ""), false);
-                r.resolvedText = sceneToToml(scene, false);
+                r.resolvedText = resolvedSceneText(scene);
             } catch (const InputError& e) {
                 std::string values;
                 for (size_t a = 0; a < plan.keys.size(); ++a)
@@ -187,7 +185,7 @@ int sweepCommand(const SweepOptions& opt) {
                     if (plan.keys[a].rfind("jet.", 0) == 0 || plan.keys[a].rfind("water.", 0) == 0)
                         b.values[a].clear();
                 b.sceneText = sceneToToml(resolveScene(base, b.sets, ""), false);
-                b.resolvedText = sceneToToml(resolveScene(base, b.sets, opt.fidelity), false);
+                b.resolvedText = resolvedSceneText(resolveScene(base, b.sets, opt.fidelity));
                 it = alone.emplace(keys[k], int(runs.size())).first;
                 runs.push_back(std::move(b));
             }
@@ -258,10 +256,12 @@ int sweepCommand(const SweepOptions& opt) {
     std::vector<size_t> pending;
     for (size_t k = 0; k < runs.size(); ++k) {
         const std::string dir = out + "/runs/" + runs[k].name;
-        if (opt.resume && completedAsPlanned(dir, runs[k])) continue;
-        if (opt.resume && runCompleted(dir) && !opt.quiet)
-            std::cout << runs[k].name
-                      << ": completed on another scene (the sweep changed since); run again\n";
+        if (opt.resume && runCompleted(dir)) {
+            if (sceneAsPlanned(dir, runs[k])) continue;
+            if (!opt.quiet)
+                std::cout << runs[k].name
+                          << ": completed on another scene (the sweep changed since); run again\n";
+        }
         pending.push_back(k);
     }
     if (!opt.quiet)

@@ -147,9 +147,7 @@ int runCommand(const RunOptions& opt) {
     try {
         // 2. Run folder: the resolved scene and the manifest of how the run was made.
         makeDirectory(out);
-        writeTextAtomic(out + "/scene.resolved.toml",
-                        "# Resolved scene of this run (defaults + file + overrides), in file units.\n" +
-                            sceneToToml(scene, false));
+        writeTextAtomic(out + "/scene.resolved.toml", resolvedSceneText(scene));
         json manifest = {{"program", "jetpick"},
                          {"command_line", opt.commandLine},
                          {"scene_file", opt.scene.empty() ? "(built-in default)" : opt.scene},

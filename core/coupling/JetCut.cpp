@@ -109,17 +109,22 @@ void JetCut::removeCompressed() {
 
 std::string JetCut::collapseReport() const {
     const auto& p = mFluid->particles();
+    char buf[700];
+    if (p.empty()) {
+        std::snprintf(buf, sizeof buf, "water: the time step collapsed to %.3g s (the free jet's is %.3g s)",
+                      mLastStable, mJetStep);
+        return buf;
+    }
     const auto& ax = mFluid->accelerationX();
     const auto& ay = mFluid->accelerationY();
     const auto& az = mFluid->accelerationZ();
+    auto speed = [&](size_t i) {
+        return std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+    };
     size_t fastest = 0, pushed = 0;
-    double v2 = -1, a2 = -1;
+    double a2 = -1;
     for (size_t i = 0; i < p.size(); ++i) {
-        const double w2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-        if (w2 > v2) {
-            v2 = w2;
-            fastest = i;
-        }
+        if (speed(i) > speed(fastest)) fastest = i;
         const double b2 = i < ax.size() ? ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i] : 0.0;
         if (b2 > a2) {
             a2 = b2;
@@ -132,37 +137,27 @@ std::string JetCut::collapseReport() const {
     const double support = mFluid->kernel().support();
     size_t water = 0, rockWalls = 0, pickWalls = 0;
     double nearest = std::numeric_limits<double>::infinity();
-    if (!p.empty()) {
-        for (size_t j = 0; j < p.size(); ++j) {
-            const double dx = p.x[j] - p.x[pushed], dy = p.y[j] - p.y[pushed], dz = p.z[j] - p.z[pushed];
-            water += j != pushed && dx * dx + dy * dy + dz * dz < support * support;
-        }
-        for (size_t w = 0; w < wall.size(); ++w) {
-            const double dx = wall.x[w] - p.x[pushed], dy = wall.y[w] - p.y[pushed],
-                         dz = wall.z[w] - p.z[pushed];
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            nearest = std::min(nearest, r2);
-            if (r2 < support * support) (wall.owner[w] == kPickOwner ? pickWalls : rockWalls)++;
-        }
+    for (size_t j = 0; j < p.size(); ++j) {
+        const double dx = p.x[j] - p.x[pushed], dy = p.y[j] - p.y[pushed], dz = p.z[j] - p.z[pushed];
+        water += j != pushed && dx * dx + dy * dy + dz * dz < support * support;
     }
-    char buf[700];
+    for (size_t w = 0; w < wall.size(); ++w) {
+        const double dx = wall.x[w] - p.x[pushed], dy = wall.y[w] - p.y[pushed], dz = wall.z[w] - p.z[pushed];
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        nearest = std::min(nearest, r2);
+        if (r2 < support * support) (wall.owner[w] == kPickOwner ? pickWalls : rockWalls)++;
+    }
     std::snprintf(buf, sizeof buf,
                   "water: the time step collapsed to %.3g s (the free jet's is %.3g s); the fastest of %zu "
                   "particles moves at %.4g m/s at (%.3f, %.3f, %.3f) mm from the tip, density %.1f kg/m^3; "
                   "the most accelerated, %.3g m/s^2 at (%.3f, %.3f, %.3f) mm, density %.1f kg/m^3, "
                   "moving at %.4g m/s, has %zu water, %zu rock-wall and %zu pick-wall particles within "
                   "the support (%.3f mm), the nearest wall particle %.4f mm away",
-                  mLastStable, mJetStep, p.size(), std::sqrt(std::max(v2, 0.0)),
-                  p.size() ? (p.x[fastest] - mTip[0]) * 1e3 : 0.0,
-                  p.size() ? (p.y[fastest] - mTip[1]) * 1e3 : 0.0,
-                  p.size() ? (p.z[fastest] - mTip[2]) * 1e3 : 0.0, p.size() ? p.rho[fastest] : 0.0,
-                  std::sqrt(std::max(a2, 0.0)), p.size() ? (p.x[pushed] - mTip[0]) * 1e3 : 0.0,
-                  p.size() ? (p.y[pushed] - mTip[1]) * 1e3 : 0.0,
-                  p.size() ? (p.z[pushed] - mTip[2]) * 1e3 : 0.0, p.size() ? p.rho[pushed] : 0.0,
-                  p.size() ? std::sqrt(p.vx[pushed] * p.vx[pushed] + p.vy[pushed] * p.vy[pushed] +
-                                       p.vz[pushed] * p.vz[pushed])
-                           : 0.0,
-                  water, rockWalls, pickWalls, support * 1e3, std::sqrt(nearest) * 1e3);
+                  mLastStable, mJetStep, p.size(), speed(fastest), (p.x[fastest] - mTip[0]) * 1e3,
+                  (p.y[fastest] - mTip[1]) * 1e3, (p.z[fastest] - mTip[2]) * 1e3, p.rho[fastest],
+                  std::sqrt(std::max(a2, 0.0)), (p.x[pushed] - mTip[0]) * 1e3, (p.y[pushed] - mTip[1]) * 1e3,
+                  (p.z[pushed] - mTip[2]) * 1e3, p.rho[pushed], speed(pushed), water, rockWalls, pickWalls,
+                  support * 1e3, std::sqrt(nearest) * 1e3);
     return buf;
 }
 

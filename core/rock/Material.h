@@ -259,12 +259,11 @@ inline bool largestPrincipal(const Sym6& s, double& top, double& mid, double& lo
     return true;
 }
 
-/// Rankine tension cutoff with linear crack-band softening, the general case: the eigen-
-/// decomposition and the active set of principal directions. Updates `s` and `crack`; returns
-/// true when the stress was returned.
-inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s, double& crack) {
-    const double limit = tensileLimit(m, crack, strength);
-    if (principalsAtMost(s, limit * (1.0 + 1.0e-12))) return false;
+/// Rankine tension cutoff with linear crack-band softening on principal axes, once the cheap check
+/// has found a principal stress above `limit`: the eigen-decomposition and the active set of
+/// principal directions. Updates `s` and `crack`; returns true when the stress was returned.
+inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double limit, Sym6& s,
+                                double& crack) {
     Eigen::Vector3d sig;
     Eigen::Matrix3d vec;
     principal(s, sig, vec);
@@ -336,6 +335,13 @@ inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s
     return true;
 }
 
+/// The general case of returnRankine (any number of open planes), the cheap check first.
+inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s, double& crack) {
+    const double limit = tensileLimit(m, crack, strength);
+    if (principalsAtMost(s, limit * (1.0 + 1.0e-12))) return false;
+    return returnRankineOnAxes(m, strength, limit, s, crack);
+}
+
 /// Rankine tension cutoff with linear crack-band softening. Updates `s` and `crack`; returns true
 /// when the stress was returned. One plane open (the largest principal stress alone above the
 /// limit, before and after the return), the common case, in closed form: the return is
@@ -348,12 +354,12 @@ inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, doubl
     double top, mid, low;
     Eigen::Vector3d n;
     if (!largestPrincipal(s, top, mid, low, n) || mid > limit)
-        return returnRankineGeneral(m, strength, s, crack);
+        return returnRankineOnAxes(m, strength, limit, s, crack);
     if (top <= limit * (1.0 + 1.0e-12)) return false;
     const double lam = m.lambda, c11 = m.pWaveModulus, g2 = c11 - lam;
     double target = limit;
     double slope = crack < m.crackStrainFull ? -strength * m.tensileStrength / m.crackStrainFull : 0.0;
-    if (!(c11 + slope > 0.0)) return returnRankineGeneral(m, strength, s, crack);
+    if (!(c11 + slope > 0.0)) return returnRankineOnAxes(m, strength, limit, s, crack);
     double d = (top - target) / (c11 + slope);
     if (slope != 0.0 && crack + d > m.crackStrainFull) {
         // Softening would pass full damage: the crack is open, it carries no tension.
@@ -363,7 +369,7 @@ inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, doubl
     }
     // The other two planes stay shut (low <= mid).
     if (mid - lam * d > (target + slope * d) * (1.0 + 1.0e-12) + 1.0e-9)
-        return returnRankineGeneral(m, strength, s, crack);
+        return returnRankineOnAxes(m, strength, limit, s, crack);
     const double iso = lam * d, dev = g2 * d;
     s.xx -= iso + dev * n(0) * n(0);
     s.yy -= iso + dev * n(1) * n(1);

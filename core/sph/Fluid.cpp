@@ -172,6 +172,7 @@ size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const
 struct WallSums {
     double pw = 0, w = 0;
     std::array<double, 3> fx{}, pfx{};
+    size_t pairs = 0; ///< candidates looked at
 };
 
 template <KernelKind K>
@@ -179,8 +180,10 @@ WallSums wallSums(const Kernel& kernel, const CellList& cells, uint32_t cell, do
                   const Neighbours& n, const double* pressure) {
     VecD pw{}, w{}, ax{}, ay{}, az{}, bx{}, by{}, bz{};
     const double invH = 1.0 / kernel.h, tiny = 1e-12 * kernel.h * kernel.h;
+    size_t pairs = 0;
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t last = range[1];
+        pairs += last - range[0];
         for (size_t j = range[0]; j < last; j += lanes::kWidth) {
             const VecD dx = x - lanes::load<VecD>(n.x + j), dy = y - lanes::load<VecD>(n.y + j),
                        dz = z - lanes::load<VecD>(n.z + j);
@@ -207,6 +210,7 @@ WallSums wallSums(const Kernel& kernel, const CellList& cells, uint32_t cell, do
     out.w = lanes::sum(w);
     out.fx = {lanes::sum(ax), lanes::sum(ay), lanes::sum(az)};
     out.pfx = {lanes::sum(bx), lanes::sum(by), lanes::sum(bz)};
+    out.pairs = pairs;
     return out;
 }
 
@@ -305,7 +309,7 @@ void WcsphFluid::computeRates() {
         wg.set(w, mWall.x[o], mWall.y[o], mWall.z[o], mWall.vx[o], mWall.vy[o], mWall.vz[o], rho, 0.0, pw,
                eos.c);
         if (!wet) continue; // no water within reach: no force
-        for (const auto& range : mCells.neighbourRanges(wallCell[w])) wallPairs += range[1] - range[0];
+        wallPairs += sums.pairs;
         const double pwall = wg.pr[w];
         mWallFx[o] = -mass2 * (pwall * sums.fx[0] + sums.pfx[0]);
         mWallFy[o] = -mass2 * (pwall * sums.fx[1] + sums.pfx[1]);
