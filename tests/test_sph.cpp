@@ -487,16 +487,22 @@ TEST_CASE("water on a wall: the wall's force is the water's momentum change, and
 TEST_CASE("a wall at rest does no work on the water: its energy is kept to the time step's order",
           "[sph][wall]") {
     // The column of the test above, shorter, until it has mostly turned: its kinetic energy goes
-    // into internal energy (compression, artificial viscosity) and the sum is kept but for the
-    // first-order error of the time integration, which halves with the step. (Had the water taken
-    // only half of a wall pair's work, 7 % of the kinetic energy would be lost at any step.)
-    auto energyError = [](double cfl) {
+    // into internal energy (compression, artificial viscosity) and, with the solid behind the
+    // plate, into the stops' heat; the sum is kept but for the first-order error of the time
+    // integration, which halves with the step. (Had the water taken only half of a wall pair's
+    // work, 7 % of the kinetic energy would be lost at any step. The stops take little here, half
+    // a percent, as the walls' pressure holds the water; the test below checks their heat.)
+    auto energyError = [](double cfl, bool solid) {
         FluidParams fp;
         fp.spacing = 0.1e-3;
         fp.cfl = cfl;
         WcsphFluid fluid(fp);
         const double dx = fp.spacing;
         addPlate(fluid, 1.2e-3, dx);
+        if (solid)
+            fluid.setSolid([](double x, double y, double z) {
+                return z < 0.0 && std::abs(x) < 1.2e-3 && std::abs(y) < 1.2e-3;
+            });
         addColumn(fluid, 0.3e-3, 0.6e-3, 0.6 * dx, 346.0, dx);
         const FluidTotals before = fluid.totals();
         for (double t = 0; t < 3e-6;) {
@@ -506,15 +512,26 @@ TEST_CASE("a wall at rest does no work on the water: its energy is kept to the t
             t += dt;
         }
         const FluidTotals after = fluid.totals();
-        INFO("cfl " << cfl << ": kinetic " << before.kinetic << " -> " << after.kinetic << " J, internal "
-                    << before.internal << " -> " << after.internal << " J");
+        INFO("cfl " << cfl << (solid ? ", solid" : "") << ": kinetic " << before.kinetic << " -> "
+                    << after.kinetic << " J, internal " << before.internal << " -> " << after.internal
+                    << " J, stops' heat " << after.stopHeat << " J after " << fluid.stoppedAtWall()
+                    << " stops");
         CHECK(after.internal > 0.1 * before.kinetic); // the collision happened
-        return (after.kinetic + after.internal - before.kinetic - before.internal) / before.kinetic;
+        CHECK(before.stopHeat == 0.0);
+        if (solid)
+            CHECK(after.stopHeat > 0.002 * before.kinetic);
+        else
+            CHECK(after.stopHeat == 0.0);
+        return (after.kinetic + after.internal + after.stopHeat - before.kinetic - before.internal) /
+               before.kinetic;
     };
-    const double coarse = energyError(0.1), fine = energyError(0.05);
-    INFO("relative energy error " << coarse << " at cfl 0.1, " << fine << " at 0.05");
-    CHECK(std::abs(coarse) < 0.03);
-    CHECK(std::abs(fine) < 0.6 * std::abs(coarse) + 1e-3);
+    for (const bool solid : {false, true}) {
+        const double coarse = energyError(0.1, solid), fine = energyError(0.05, solid);
+        INFO("relative energy error " << coarse << " at cfl 0.1, " << fine << " at 0.05"
+                                      << (solid ? ", solid" : ""));
+        CHECK(std::abs(coarse) < 0.03);
+        CHECK(std::abs(fine) < 0.6 * std::abs(coarse) + 1e-3);
+    }
 }
 
 TEST_CASE("water driven into a solid stops at its face, slides along it, and the wall takes the impulse",
@@ -583,6 +600,57 @@ TEST_CASE("water driven into a solid stops at its face, slides along it, and the
     // (what the pairs change of it is small), and do not fall.
     CHECK(held.after.momentum[0] == Approx(held.before.momentum[0]).epsilon(0.05));
     CHECK(std::abs(held.after.momentum[2]) < 0.05 * std::abs(held.external[2]));
+}
+
+TEST_CASE("a stop takes the normal motion into the solid as heat, not as internal energy", "[sph][wall]") {
+    // Drops thrown at 45 degrees at a plate at rest with the solid behind it, a tenth of a spacing
+    // above its face, and one step long enough to carry them a spacing into it. Each takes the
+    // wall's normal velocity (zero) and slides on: the stops' heat is, to round-off, the kinetic
+    // energy of the normal velocity after the step's kick, summed over the drops whose normal move
+    // alone ends in the solid; their internal energy changes by the rate only.
+    FluidParams fp;
+    fp.spacing = 0.1e-3;
+    const double dx = fp.spacing, v = 200.0;
+    WcsphFluid fluid(fp);
+    addPlate(fluid, 1.5e-3, dx);
+    const auto solid = [](double x, double y, double z) {
+        return z < 0.0 && std::abs(x) < 1.5e-3 && std::abs(y) < 1.5e-3;
+    };
+    fluid.setSolid(solid);
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j)
+            fluid.particles().append((3 * i - 9) * dx, (3 * j - 6) * dx, 0.1 * dx, v / std::sqrt(2.0), 0.0,
+                                     -v / std::sqrt(2.0), 0.9 * fp.eos.rho0, 1e3 * (i + j));
+    fluid.computeRates();
+    const double dt = dx / v;
+    const ParticleSet before = fluid.particles();
+    const FluidTotals t0 = fluid.totals();
+    double expected = 0;
+    size_t stops = 0;
+    for (size_t i = 0; i < before.size(); ++i) {
+        const double vz = before.vz[i] + fluid.accelerationZ()[i] * dt;
+        const double vx = before.vx[i] + fluid.accelerationX()[i] * dt;
+        const double vy = before.vy[i] + fluid.accelerationY()[i] * dt;
+        const double x = before.x[i] + vx * dt, y = before.y[i] + vy * dt, z = before.z[i] + vz * dt;
+        if (!solid(x, y, z)) continue;
+        REQUIRE(solid(before.x[i], before.y[i], z)); // the normal move alone enters it
+        REQUIRE_FALSE(solid(x, y, before.z[i]));     // the slide does not
+        expected += 0.5 * fluid.mass() * vz * vz;
+        ++stops;
+    }
+    const std::vector<double> de = fluid.energyRate();
+    fluid.advance(dt);
+    const ParticleSet& after = fluid.particles();
+    REQUIRE(stops == before.size()); // every drop went into the solid
+    CHECK(fluid.stoppedAtWall() == stops);
+    CHECK(fluid.totals().stopHeat == Approx(expected).epsilon(1e-12));
+    CHECK(t0.stopHeat == 0.0);
+    CHECK(expected > 0.3 * t0.kinetic); // half the kinetic energy was normal, less what the pairs took
+    for (size_t i = 0; i < after.size(); ++i) {
+        CHECK(after.vz[i] == 0.0);
+        CHECK(after.z[i] >= 0.0);
+        CHECK(after.energy[i] == Approx(before.energy[i] + de[i] * dt).epsilon(1e-14).margin(1e-9));
+    }
 }
 
 TEST_CASE("the nozzle emits rho0 pi R^2 v and holds its buffer", "[sph][nozzle]") {

@@ -363,6 +363,15 @@ const StabilityCase kJetStability[] = {
          s.jet.distance = 5e-3;
          s.jet.pressure = 60e6;
      }},
+    // The case whose stops once heated the water into a runaway at 17.6 mm of travel (the step
+    // collapsed to 3e-11 s; docs/decisions.md, "The stops' heat"): the validation's deepest cut
+    // at its strongest jet, at a third of the presets' speed-up (three times the jet's dwell).
+    {"stability-jet-speedup100", "JCP at 60 MPa, d = 20 mm, pick speed-up 100, over 20 mm", 20e-3,
+     [](SceneDesc& s) {
+         s.jet.pressure = 60e6;
+         s.pick.speedUp = 100.0;
+         s.pick.travel = 20e-3;
+     }},
 };
 
 const StabilityCase* findStability(const std::string& name) {

@@ -413,8 +413,8 @@ void WcsphFluid::advance(double dt) {
         constexpr uint32_t kNone = ~uint32_t(0);
         mStopWall.assign(ns, kNone);
         mStopDv.assign(3 * ns, 0.0);
+        mStopLost.assign(ns, 0.0);
         const std::vector<uint32_t>& cell = mCells.sortedCell();
-        const bool energy = mParams.eos.needsEnergy();
 #pragma omp parallel for schedule(dynamic, 16)
         for (size_t k = 0; k < ns; ++k) {
             const size_t i = list[k];
@@ -449,13 +449,11 @@ void WcsphFluid::advance(double dt) {
                 v = wall;
                 to = from;
             }
-            if (energy) {
-                double lost = 0;
-                for (size_t a = 0; a < 3; ++a)
-                    lost += 0.5 * ((before[a] - wall[a]) * (before[a] - wall[a]) -
-                                   (v[a] - wall[a]) * (v[a] - wall[a]));
-                p.energy[i] += lost;
-            }
+            double lost = 0;
+            for (size_t a = 0; a < 3; ++a)
+                lost += 0.5 *
+                        ((before[a] - wall[a]) * (before[a] - wall[a]) - (v[a] - wall[a]) * (v[a] - wall[a]));
+            mStopLost[k] = lost;
             p.x[i] = to[0];
             p.y[i] = to[1];
             p.z[i] = to[2];
@@ -470,6 +468,7 @@ void WcsphFluid::advance(double dt) {
             ++mStopped;
             const uint32_t w = mStopWall[k];
             if (w == kNone) continue;
+            mStopHeat += mMass * mStopLost[k];
             mWallFx[w] -= mMass * mStopDv[3 * k] / dt;
             mWallFy[w] -= mMass * mStopDv[3 * k + 1] / dt;
             mWallFz[w] -= mMass * mStopDv[3 * k + 2] / dt;
@@ -502,6 +501,7 @@ FluidTotals WcsphFluid::totals() const {
         t.kinetic += 0.5 * mMass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
         t.internal += mMass * p.energy[i];
     }
+    t.stopHeat = mStopHeat;
     return t;
 }
 

@@ -41,7 +41,10 @@
 // solid stops at the wall instead. It keeps its position plus the nearest wall particle's motion
 // over the step and takes that particle's velocity, and that particle takes the opposite impulse
 // (its force over the step), so momentum is kept to round-off; the kinetic energy lost in the
-// wall's frame becomes internal energy where the EOS carries it. The pressure of the walls stops
+// wall's frame leaves the water as heat of the stops (stopHeat()), counted but not put into the
+// particles' internal energy: through the Grueneisen term it raised the pressure of the particle
+// stopped, which pushed back harder into the wall and was stopped again, a runaway that collapsed
+// the step (docs/decisions.md, "The stops' heat"). The pressure of the walls stops
 // the water; this stops spray, whose pressure is at the cavitation floor and which nothing else
 // would hold back (stoppedAtWall() counts them). Where no wall particle is within reach, the
 // solid has no wall to take the impulse and the particle moves on.
@@ -119,6 +122,7 @@ struct FluidTotals {
     std::array<double, 3> momentum{}; ///< kg m/s
     double kinetic = 0;               ///< J
     double internal = 0;              ///< J (m e summed)
+    double stopHeat = 0;              ///< J, the kinetic energy the stops took so far (stopHeat())
 };
 
 class WcsphFluid {
@@ -187,6 +191,9 @@ class WcsphFluid {
     void setSolid(SolidTest inside) { mSolid = std::move(inside); }
     /// Particles stopped at a wall by advance() so far.
     size_t stoppedAtWall() const { return mStopped; }
+    /// The kinetic energy, in the frame of the wall particle stopping them, that the stops took
+    /// from the water so far (J): a dissipation, like the rock's plastic work.
+    double stopHeat() const { return mStopHeat; }
 
     /// Removes the particles outside the box [lo, hi] (m); returns how many.
     size_t removeOutside(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
@@ -255,7 +262,9 @@ class WcsphFluid {
     // Scratch of the stops in advance(): the particles, their wall particles, their velocity changes.
     std::vector<uint32_t> mStopList, mStopWall;
     std::vector<double> mStopDv;
+    std::vector<double> mStopLost; ///< per stop, J/kg
     size_t mStopped = 0;
+    double mStopHeat = 0;
 };
 
 } // namespace jetpick::sph
