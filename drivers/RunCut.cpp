@@ -68,7 +68,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
 
     const int snapshots = scene.output.vtkSnapshots;
     std::vector<std::pair<double, std::string>> pvd;
-    double rockSeconds = 0, outputSeconds = 0;
+    double outputSeconds = 0;
     int nextSnapshot = 0;
     Progress progress("cut", ctx.quiet);
     if (snapshots > 0) makeDirectory(out + "/vtk");
@@ -100,9 +100,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
                 snapshot();
                 ++nextSnapshot;
             }
-            const auto t0 = std::chrono::steady_clock::now();
             cut.step();
-            rockSeconds += seconds(t0);
             const ForceSample& f = cut.history().back();
             progress.update(cut.progress(),
                             fmt::format("travel {:.1f} mm  Fc {:.0f} N", f.travel * 1e3, f.fc));
@@ -178,6 +176,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
         maxCompressive = std::min(maxCompressive, lo);
     }
     const double wall = seconds(ctx.wallStart);
+    const CutSimulation::ModuleSeconds& modules = cut.moduleSeconds();
     json summary = {
         {"status", "completed"},
         {"scene_type", scene.type},
@@ -229,8 +228,16 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
          {{"wall_s", wall},
           {"steps", rock.step},
           {"threads", ctx.threads},
-          {"rock_element_steps_per_s", rockSeconds > 0 ? cut.elementSteps() / rockSeconds : 0.0},
-          {"per_module_s", {{"rock_and_pick", rockSeconds}, {"output", outputSeconds}}}}},
+          // Each kernel's throughput over its own module's time (the water's includes its walls
+          // and loads), as jetpick bench reports it for its fixed blocks.
+          {"rock_element_steps_per_s", modules.rock > 0 ? cut.elementSteps() / modules.rock : 0.0},
+          {"sph_particle_steps_per_s",
+           cut.jet() && modules.jet > 0 ? json(cut.jet()->particleSteps() / modules.jet) : json(nullptr)},
+          {"per_module_s",
+           {{"rock", modules.rock},
+            {"pick", modules.pick},
+            {"jet", modules.jet},
+            {"output", outputSeconds}}}}},
         {"modules", {{"rock", true}, {"pick", true}, {"jet", cut.jet() != nullptr}}},
         {"version", ctx.version}};
     if (const JetCut* jet = cut.jet()) {

@@ -198,6 +198,16 @@ TEST_CASE("a cut's run folder: force history, groove files and the summary's cut
     CHECK(s.contains("specific_energy_MJ_per_m3"));
     CHECK(s["pick"]["speed_up"].get<double>() == 300.0);
     CHECK(s["pick"].contains("kinetic_to_internal"));
+    // The timing of DESIGN §4: each module's seconds within the run's, no water without a jet.
+    const auto& t = s["timing"];
+    const auto& mod = t["per_module_s"];
+    CHECK(mod["rock"].get<double>() > 0);
+    CHECK(mod["pick"].get<double>() > 0);
+    CHECK(mod["jet"].get<double>() == 0.0);
+    CHECK(mod["rock"].get<double>() + mod["pick"].get<double>() + mod["output"].get<double>() <
+          t["wall_s"].get<double>());
+    CHECK(t["sph_particle_steps_per_s"].is_null());
+    CHECK(t["rock_element_steps_per_s"].get<double>() > 0);
     CHECK(s["stress"]["max_compressive_MPa"].get<double>() < 0);
     CHECK(s["energy"]["balance_error_rel"].get<double>() < 0.05);
     // The spectrum of the steady part: its dominant frequency in 1/mm and in Hz at 2 m/min.
@@ -248,6 +258,17 @@ TEST_CASE("a jet cut's run folder: the jet's columns and block, particles in the
     CHECK(s["jet"]["particles_in_pick_max"].get<size_t>() == 0);
     CHECK(s["jet"].contains("particles_in_rock_max")); // leaks are tested at the presets' ratios
     CHECK(s["jet"]["particle_spacing_mm"].get<double>() == Approx(0.5));
+    // The water's throughput over its own module's time: its particle-steps lie between one
+    // particle and the peak count per water step.
+    const auto& t = s["timing"];
+    const double jetSeconds = t["per_module_s"]["jet"].get<double>();
+    REQUIRE(jetSeconds > 0);
+    const double particleSteps = t["sph_particle_steps_per_s"].get<double>() * jetSeconds;
+    const double waterSteps = s["jet"]["water_steps"].get<double>();
+    CHECK(particleSteps >= waterSteps);
+    CHECK(particleSteps <= s["jet"]["particles_max"].get<double>() * waterSteps * (1 + 1e-12));
+    CHECK(jetSeconds + t["per_module_s"]["rock"].get<double>() + t["per_module_s"]["pick"].get<double>() <
+          t["wall_s"].get<double>());
     CHECK(shell("grep -q 'voxel_mm = 1.0' " + (out / "scene.resolved.toml").string()) == 0);
     std::ifstream pvd(out / "rock.pvd");
     std::stringstream text;

@@ -210,6 +210,7 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         double duration = 0;
         std::array<double, 3> nozzleImpulse{0.0, 0.0, 0.0};
         do {
+            mParticleSteps += double(mFluid->particles().size());
             try {
                 mFluid->computeRates();
             } catch (const std::runtime_error& e) {

@@ -100,6 +100,8 @@ class JetCut {
     /// Mean exit speed over the water's time so far, m/s (below the free jet's under back pressure).
     double meanExitSpeed() const { return mWaterTime > 0.0 ? mSpeedTime / mWaterTime : mLayout.speed; }
     size_t waterSteps() const { return mWaterSteps; }
+    /// Sum over the water's steps of the live particles: the work the SPH kernel did.
+    double particleSteps() const { return mParticleSteps; }
     /// With `jet.pore_pressure`: the most cells at pore pressure in one water batch, the largest
     /// damage times pressure there (Pa), and the mean number of cells over the batches.
     size_t poreCellsMax() const { return mPoreCellsMax; }
@@ -128,6 +130,7 @@ class JetCut {
     double mRate = 1.0;
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;
+    double mParticleSteps = 0;
     size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mRemovedOutside = 0,
            mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0, mRemovedSqueezed = 0, mRemovedCompressed = 0;
     double mCompressedDensity = 0, mDensityMax = 0;

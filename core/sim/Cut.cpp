@@ -3,6 +3,7 @@
 #include "sim/Specimen.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -217,19 +218,31 @@ void CutSimulation::refreshContact() {
 }
 
 void CutSimulation::step() {
+    using Clock = std::chrono::steady_clock;
+    const auto since = [](Clock::time_point& t) {
+        const Clock::time_point now = Clock::now();
+        const double s = std::chrono::duration<double>(now - t).count();
+        t = now;
+        return s;
+    };
+    Clock::time_point t = Clock::now();
     const double d = mScene.pick.depth;
     if (mTravel - (mWindowTipX - mStartX) >= mScene.pick.windowStep * d) buildWindow(false);
+    mSeconds.rock += since(t);
     if (mStepsSinceRefresh >= mRefreshEvery) refreshContact();
 
     RockModel& m = *mRock;
     const Vec3 velocity = {mSpeed, 0.0, 0.0};
     const Vec3 onPick = mContact->apply(m, tip(), velocity);
+    mSeconds.pick += since(t);
     JetStepReport jet;
     if (mJet) {
         jet = mJet->step(m, tip(), velocity, mRockRenumbered);
         mRockRenumbered = false;
+        mSeconds.jet += since(t);
     }
     rockStep(m);
+    mSeconds.rock += since(t);
     mSmallestDt = std::min(mSmallestDt, m.dt);
     ++mStepsSinceRefresh;
     mElementSteps += double(m.numCells);

@@ -89,6 +89,13 @@ class CutSimulation {
     size_t largestWindowCells() const { return mLargestWindow; }
     /// Sum over steps of the active cells: the work the rock kernel did.
     double elementSteps() const { return mElementSteps; }
+    /// Wall time spent in each part of step() so far, s: the rock (its step, the window's
+    /// rebuilds), the pick (the contact's refresh and forces), the water (JetCut::step: the water's
+    /// steps, its walls and the loads; 0 without a jet).
+    struct ModuleSeconds {
+        double rock = 0, pick = 0, jet = 0;
+    };
+    const ModuleSeconds& moduleSeconds() const { return mSeconds; }
     const CutBand& band() const { return mBand; }
     /// How far the active window reaches ahead of the tip, m.
     double windowAhead() const { return mAhead; }
@@ -120,6 +127,7 @@ class CutSimulation {
     double mMaxTensile = 0, mMaxCompressive = 0, mKineticSum = 0, mInternalSum = 0, mSmallestDt = 1e300;
     size_t mRebuilds = 0, mLargestWindow = 0;
     double mElementSteps = 0;
+    ModuleSeconds mSeconds;
     std::vector<Ijk> mFrozenRemoved; ///< eroded cells that left the window
     std::vector<ForceSample> mHistory;
 };
