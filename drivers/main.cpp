@@ -290,7 +290,9 @@ int runCommand(const RunOptions& opt) {
               {"threads", threads},
               {"rock_element_steps_per_s",
                rockSeconds > 0 ? double(rock.numCells) * double(rock.step) / rockSeconds : 0.0},
-              {"per_module_s", {{"rock", rockSeconds}, {"output", outputSeconds}}}}},
+              {"sph_particle_steps_per_s", nullptr},
+              {"per_module_s",
+               {{"rock", rockSeconds}, {"pick", 0.0}, {"jet", 0.0}, {"output", outputSeconds}}}}},
             {"modules", {{"rock", true}, {"pick", false}, {"jet", false}}},
             {"version", versionJson()}};
         manifest["end_time"] = isoTime(std::chrono::system_clock::now());

@@ -145,6 +145,8 @@ TEST_CASE("a run folder holds every promised file and a completed summary", "[io
     CHECK(summary["modules"]["rock"] == true);
     CHECK(summary["modules"]["jet"] == false);
     CHECK(summary["energy"]["balance_error_rel"].get<double>() < 1e-3);
+    CHECK(summary["timing"]["sph_particle_steps_per_s"].is_null());
+    CHECK(summary["timing"]["per_module_s"]["rock"].get<double>() > 0);
     CHECK(summary["specimen"]["peak_stress_MPa"].get<double>() == Approx(37.48).epsilon(0.03));
     std::ifstream man(out / "manifest.json");
     const auto manifest = nlohmann::json::parse(man);
