@@ -270,6 +270,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             {"particles_in_pick_max", jet->particlesInPickMax()},
             {"particles_in_rock_max", jet->particlesInRockMax()},
             {"particles_stopped_at_wall", jet->stoppedAtWall()},
+            {"stop_heat_J", jet->fluid().stopHeat()},
             {"particles_pushed_by_pick", jet->pushedByPick()},
             {"particles_max", jet->peakParticles()},
             {"particles_final", jet->fluid().particles().size()},

@@ -258,6 +258,7 @@ TEST_CASE("a jet cut's run folder: the jet's columns and block, particles in the
     CHECK(pushX > 50.0);
     CHECK(s["jet"]["particles_max"].get<size_t>() > 0);
     CHECK(s["jet"]["particles_in_pick_max"].get<size_t>() == 0);
+    CHECK(s["jet"]["stop_heat_J"].get<double>() >= 0.0);
     CHECK(s["jet"].contains("particles_in_rock_max")); // leaks are tested at the presets' ratios
     CHECK(s["jet"]["particle_spacing_mm"].get<double>() == Approx(0.5));
     // The water's throughput over its own module's time: its particle-steps lie between one
