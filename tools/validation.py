@@ -632,7 +632,7 @@ def report(run_dir, report_path, ref_path):
         ["jetpick version (git)", ", ".join(versions) or meta.get("version", "—")],
         ["threads per run", ", ".join(threads) or "—"],
         ["wall time of the runs (sum)", f"{wall_runs / 60.0:.1f} min"],
-        ["wall time of the script (its last invocation; a --resume counts only itself)", f"{meta['wall_s'] / 60.0:.1f} min" if meta.get("wall_s") else "—"],
+        ["wall time of the script (its invocations summed, a --resume added to the run it resumes)", f"{meta['wall_s'] / 60.0:.1f} min" if meta.get("wall_s") else "—"],
         ["date", meta.get("date", "—")],
         ["machine", meta.get("machine", "—")],
     ])
