@@ -62,7 +62,8 @@ TEST_CASE("jetpick verify --stability: the quick subset completes, NaN-free, wit
     size_t listed = 0;
     for (const auto& c : verificationCases()) listed += c.name.rfind("stability-", 0) == 0;
     CHECK(stabilityCases().size() == listed);
-    CHECK(listed == 13); // DESIGN §7's nine pick and three jet cases, and the coupling-rate case
+    // DESIGN §7's nine pick and three jet cases, the coupling-rate case and the speed-up-100 case.
+    CHECK(listed == 14);
 }
 
 TEST_CASE("every verification case passes, pick-evans and all stability cases included", "[verify][slow]") {
