@@ -61,11 +61,14 @@ TEST_CASE("kernels integrate to one, have compact support and the gradient of th
             const double dwdr = (w.value((r + e) * (r + e)) - w.value((r - e) * (r - e))) / (2.0 * e);
             CHECK(w.gradientFactor(r * r) * r == Approx(dwdr).epsilon(1e-6));
         }
-        // Eight lanes give the scalar values.
+        // The lanes give the scalar values, at points from 0 to past the support (2.1 h).
         lanes::VecD r2;
-        for (int l = 0; l < 8; ++l) r2[l] = (0.3 * l * h) * (0.3 * l * h);
+        for (int l = 0; l < lanes::kWidth; ++l) {
+            const double r = 2.1 * h * l / (lanes::kWidth - 1);
+            r2[l] = r * r;
+        }
         const lanes::VecD wv = w.value(r2), fv = w.gradientFactor(r2);
-        for (int l = 0; l < 8; ++l) {
+        for (int l = 0; l < lanes::kWidth; ++l) {
             CHECK(wv[l] == w.value(r2[l]));
             CHECK(fv[l] == w.gradientFactor(r2[l]));
         }

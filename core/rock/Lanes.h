@@ -1,12 +1,17 @@
 #pragma once
-// Eight-lane vectors for the element loops, as GCC/Clang vector extensions.
+// Lane vectors for the element loops, as GCC/Clang vector extensions: one machine register of
+// doubles, eight lanes with AVX-512 and four without (AVX2).
 //
-// The kernels are templates over a "lane type": `double` (one cell or node) or `VecD` (eight
+// The kernels are templates over a "lane type": `double` (one cell or node) or `VecD` (kWidth
 // consecutive ones). The same source then serves the vector body and a scalar path (the index
 // table's loose nodes), the remainder of a loop runs as one masked group (storeFirst), and the
-// vector code does not depend on the auto-vectoriser. With AVX-512 a VecD is one
-// register; without, the compiler splits it. Comparisons give masks (`Mask<T>`), selects are
-// `mask ? a : b`, and `&` combines masks, for both lane types.
+// vector code does not depend on the auto-vectoriser. Comparisons give masks (`Mask<T>`), selects
+// are `mask ? a : b`, and `&` combines masks, for both lane types.
+//
+// Why the width follows the register: the cell kernel keeps some twenty lane values live (the
+// velocity-gradient and hourglass sums, the stress, the strain increment). Eight doubles on AVX2
+// are two registers each, and the kernel spilled most of them to the stack on every group; four
+// lanes halve what is live (docs/decisions.md, "Lane width").
 
 #include <cmath>
 #include <cstdint>
@@ -17,10 +22,14 @@
 
 namespace jetpick::lanes {
 
+#ifdef __AVX512F__
 constexpr int kWidth = 8;
-typedef double VecD __attribute__((vector_size(8 * sizeof(double))));
-typedef float VecF __attribute__((vector_size(8 * sizeof(float))));
-typedef int64_t VecM __attribute__((vector_size(8 * sizeof(int64_t))));
+#else
+constexpr int kWidth = 4;
+#endif
+typedef double VecD __attribute__((vector_size(kWidth * sizeof(double))));
+typedef float VecF __attribute__((vector_size(kWidth * sizeof(float))));
+typedef int64_t VecM __attribute__((vector_size(kWidth * sizeof(int64_t))));
 
 /// The mask type of a lane type: what its comparisons give.
 template <class T>
@@ -109,14 +118,20 @@ template <class T>
     for (int l = 0; l < valid; ++l) p[l] = v[l];
 #endif
 }
+/// The lane numbers 0, 1, ..., kWidth - 1.
+[[gnu::always_inline]] inline VecD laneIndex() {
+    VecD lane;
+    for (int l = 0; l < kWidth; ++l) lane[l] = l;
+    return lane;
+}
+
 /// v in the first `valid` lanes, zero in the others.
 [[gnu::always_inline]] inline double firstLanes(double v, int) {
     return v;
 }
 [[gnu::always_inline]] inline VecD firstLanes(VecD v, int valid) {
     if (valid >= kWidth) return v;
-    const VecD lane = {0, 1, 2, 3, 4, 5, 6, 7};
-    return lane < double(valid) ? v : VecD{};
+    return laneIndex() < double(valid) ? v : VecD{};
 }
 
 /// Conversions between the float and double lanes.
@@ -152,8 +167,10 @@ template <class T>
 }
 
 /// 1/sqrt(x) for x > 0. With AVX-512 the hardware estimate (relative error 2^-14) and two Newton
-/// steps, which leaves the last bit or two of a double; otherwise a division by the square root.
-/// It avoids the divide unit, which otherwise bounds the particle loops.
+/// steps, which leaves the last bit or two of a double; otherwise a division by the square root
+/// (with AVX2 the single-precision estimate and three Newton steps were slower on the particle
+/// loops: docs/decisions.md, "Lane width"). It avoids the divide unit, which otherwise bounds the
+/// particle loops.
 [[gnu::always_inline]] inline double rsqrt(double x) {
     return 1.0 / std::sqrt(x);
 }

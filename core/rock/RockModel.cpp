@@ -43,7 +43,7 @@ GatherView gatherView(const RockModel& m) {
     return g;
 }
 
-/// Node-force sums of one node (T = double) or of eight consecutive ones (lanes::VecD): the
+/// Node-force sums of one node (T = double) or of kWidth consecutive ones (lanes::VecD): the
 /// stress part before the area factor, and the hourglass part, summed in float (the precision the
 /// generalised forces are stored in).
 template <class T>
@@ -607,7 +607,7 @@ double boundaryPhase(RockModel& m) {
 }
 
 /// Velocity gradient sums L_ij = sum_a v_ia dN_a/dx_j (times 4 h) and hourglass displacements
-/// H_ik = sum_a Gamma_k(a) u_ia of one cell, or of the lanes of eight.
+/// H_ik = sum_a Gamma_k(a) u_ia of one cell, or of a group of lanes.
 template <class T>
 struct CellSums {
     T L[3][3] = {};
@@ -789,7 +789,7 @@ void cellPhase(RockModel& m) {
                 const size_t e0 = run.first + r0;
                 double de[6][kChunk + lanes::kWidth];
                 uint8_t needsReturn[kChunk + lanes::kWidth];
-                // Pass 1 in lanes of eight cells, the remainder in one masked group.
+                // Pass 1 in groups of kWidth cells, the remainder in one masked group.
                 size_t t = 0;
                 for (; t + lanes::kWidth <= count; t += lanes::kWidth)
                     cellPass(c, nodeBase, r0 + t, e0 + t, t, de, needsReturn, laneSums);

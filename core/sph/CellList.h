@@ -8,7 +8,7 @@
 // the particles are sorted by cell, a particle's neighbours lie in nine contiguous index ranges:
 // in each of the 3 x 3 columns around it, the cells from one support below its own to one support
 // above (2.25 supports tall instead of the 3 of cubic cells, so a quarter fewer candidates). The
-// fine z-order also keeps the particles of a range in height order, so that eight consecutive
+// fine z-order also keeps the particles of a range in height order, so that a group of consecutive
 // candidates often all lie outside the support and are skipped together.
 //
 // build() is a stable counting sort (count, scan, place): `order()[n]` is the old index of the

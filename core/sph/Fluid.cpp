@@ -113,7 +113,7 @@ template <KernelKind K, bool Masked, bool Viscous>
     const T rinv = lanes::rsqrt(T(r2 + k.tiny));
     T f = k.kernel.gradientFactorAt<K>(T(r2 * rinv * k.invH));
     if constexpr (Masked) {
-        const VecD lane = {0, 1, 2, 3, 4, 5, 6, 7};
+        const VecD lane = lanes::laneIndex();
         f = lane + double(j) < double(end) ? f : VecD{};
     } else {
         (void)end;
@@ -140,7 +140,7 @@ template <KernelKind K, bool Masked, bool Viscous>
     sum.de += coef * vdotx;
 }
 
-/// Particle i's sums over its nine neighbour ranges, eight lanes at a time; returns the pairs
+/// Particle i's sums over its nine neighbour ranges, kWidth lanes at a time; returns the pairs
 /// evaluated.
 template <KernelKind K, bool Viscous>
 size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const Neighbours& neighbours,
@@ -190,7 +190,7 @@ WallSums wallSums(const Kernel& kernel, const CellList& cells, uint32_t cell, do
             const VecD r2 = dx * dx + dy * dy + dz * dz;
             if (!lanes::anyLess(r2, kernel.support2)) continue;
             const VecD q = r2 * lanes::rsqrt(VecD(r2 + tiny)) * invH;
-            const VecD lane = {0, 1, 2, 3, 4, 5, 6, 7};
+            const VecD lane = lanes::laneIndex();
             const auto inside = lane + double(j) < double(last);
             const VecD value = inside ? kernel.valueAt<K>(q) : VecD{};
             const VecD f = inside ? kernel.gradientFactorAt<K>(q) : VecD{};
@@ -321,7 +321,7 @@ void WcsphFluid::computeRates() {
 
     for (std::vector<double>* r : {&mAx, &mAy, &mAz, &mDrho, &mDe}) r->resize(n); // each written below
 
-    // Loop over the water: each particle sums its water and wall neighbours, eight lanes at a time.
+    // Loop over the water: each particle sums its water and wall neighbours, kWidth lanes at a time.
     const double diffusionScale = 2.0 * mParams.delta * h * eos.c;
     size_t pairs = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)

@@ -7,7 +7,7 @@
 //
 // The gradient is written as grad_i W_ij = (x_i - x_j) F(r) with F = W'(r) / r, which stays finite
 // at r = 0 for both kernels and needs no division by r. F is negative inside the support and zero
-// outside. Both functions take the squared distance and work on one pair (`double`) or eight
+// outside. Both functions take the squared distance and work on one pair (`double`) or a group
 // (`lanes::VecD`) without branches, so the particle loops can use them in lanes.
 //
 // Units: h and r in m; W in 1/m^3; F in 1/m^5.
