@@ -167,10 +167,9 @@ template <class T>
 }
 
 /// 1/sqrt(x) for x > 0. With AVX-512 the hardware estimate (relative error 2^-14) and two Newton
-/// steps, which leaves the last bit or two of a double; otherwise a division by the square root
-/// (with AVX2 the single-precision estimate and three Newton steps were slower on the particle
-/// loops: docs/decisions.md, "Lane width"). It avoids the divide unit, which otherwise bounds the
-/// particle loops.
+/// steps, which leaves the last bit or two of a double and avoids the divide unit, which otherwise
+/// bounds the particle loops. Otherwise a division by the square root: with AVX2 the
+/// single-precision estimate and three Newton steps were slower (docs/decisions.md, "Lane width").
 [[gnu::always_inline]] inline double rsqrt(double x) {
     return 1.0 / std::sqrt(x);
 }
