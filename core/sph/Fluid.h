@@ -222,8 +222,8 @@ class WcsphFluid {
     CellList mCells;
     std::vector<double> mScratch;
     /// Padded gather copies of what a neighbour brings: position, velocity, density, volume (for
-    /// the diffusion; zero on walls), p/rho^2 and sound speed, with 8 spare entries so that a lane
-    /// never reads past the end.
+    /// the diffusion; zero on walls), p/rho^2 and sound speed, with lanes::kWidth spare entries so
+    /// that a lane never reads past the end.
     struct Gathered {
         std::vector<double> x, y, z, vx, vy, vz, rho, vol, pr, c, invRho;
         void resize(size_t n);
