@@ -16,7 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#ifdef __AVX512F__
+#if defined(__AVX512F__) || defined(__AVX__)
 #include <immintrin.h>
 #endif
 
@@ -188,8 +188,10 @@ template <class T>
     return a < b;
 }
 [[gnu::always_inline]] inline bool anyLess(VecD a, double b) {
-#ifdef __AVX512F__
+#if defined(__AVX512F__)
     return _mm512_cmp_pd_mask((__m512d)a, _mm512_set1_pd(b), _CMP_LT_OQ) != 0;
+#elif defined(__AVX__)
+    return _mm256_movemask_pd(_mm256_cmp_pd((__m256d)a, _mm256_set1_pd(b), _CMP_LT_OQ)) != 0;
 #else
     bool any = false;
     for (int l = 0; l < kWidth; ++l) any = any || a[l] < b;
