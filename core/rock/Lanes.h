@@ -118,20 +118,15 @@ template <class T>
     for (int l = 0; l < valid; ++l) p[l] = v[l];
 #endif
 }
-/// The lane numbers 0, 1, ..., kWidth - 1.
-[[gnu::always_inline]] inline VecD laneIndex() {
-    VecD lane;
-    for (int l = 0; l < kWidth; ++l) lane[l] = l;
-    return lane;
-}
-
 /// v in the first `valid` lanes, zero in the others.
 [[gnu::always_inline]] inline double firstLanes(double v, int) {
     return v;
 }
 [[gnu::always_inline]] inline VecD firstLanes(VecD v, int valid) {
     if (valid >= kWidth) return v;
-    return laneIndex() < double(valid) ? v : VecD{};
+    VecD lane; // the lane numbers 0, 1, ..., kWidth - 1
+    for (int l = 0; l < kWidth; ++l) lane[l] = l;
+    return lane < double(valid) ? v : VecD{};
 }
 
 /// Conversions between the float and double lanes.
@@ -183,6 +178,35 @@ template <class T>
 #endif
 }
 
+/// sqrt(x) for x >= 0, the distance from its square in the particle loops. With AVX-512 x times
+/// the reciprocal square root of x + tiny (tiny > 0 keeps x = 0 finite: the result is 0), off the
+/// divide unit; otherwise the square root instruction alone, which costs less than the division
+/// and the root that rsqrt() takes there.
+[[gnu::always_inline]] inline double sqrtOf(double x, double) {
+    return std::sqrt(x);
+}
+[[gnu::always_inline]] inline VecD sqrtOf(VecD x, double tiny) {
+#ifdef __AVX512F__
+    return x * rsqrt(VecD(x + tiny));
+#else
+    (void)tiny;
+    return vsqrt(x);
+#endif
+}
+
+/// 1/x for x > 0: with AVX-512 the square of rsqrt(x), otherwise one division.
+[[gnu::always_inline]] inline double recip(double x) {
+    return 1.0 / x;
+}
+[[gnu::always_inline]] inline VecD recip(VecD x) {
+#ifdef __AVX512F__
+    const VecD r = rsqrt(x);
+    return r * r;
+#else
+    return 1.0 / x;
+#endif
+}
+
 /// Whether any lane of a is below b.
 [[gnu::always_inline]] inline bool anyLess(double a, double b) {
     return a < b;
@@ -191,6 +215,7 @@ template <class T>
 #if defined(__AVX512F__)
     return _mm512_cmp_pd_mask((__m512d)a, _mm512_set1_pd(b), _CMP_LT_OQ) != 0;
 #elif defined(__AVX__)
+    static_assert(kWidth == 4, "four lanes of doubles in one AVX register");
     return _mm256_movemask_pd(_mm256_cmp_pd((__m256d)a, _mm256_set1_pd(b), _CMP_LT_OQ)) != 0;
 #else
     bool any = false;

@@ -108,13 +108,11 @@ template <KernelKind K, bool Masked, bool Viscous>
     const T r2 = dx * dx + dy * dy + dz * dz;
     // Lanes outside the support contribute nothing: skip a chunk that has none inside.
     if (!lanes::anyLess(r2, k.kernel.support2)) return;
-    // q = r/h and 1/(r^2 + eta^2) through reciprocal square roots, not the divide unit; r^2 + tiny
-    // keeps the self pair finite (its terms all carry x_ij = 0).
-    const T rinv = lanes::rsqrt(T(r2 + k.tiny));
-    T f = k.kernel.gradientFactorAt<K>(T(r2 * rinv * k.invH));
+    // q = r/h and 1/(r^2 + eta^2) with the cheapest instructions of the machine (lanes::sqrtOf,
+    // lanes::recip); the self pair's terms all carry x_ij = 0.
+    T f = k.kernel.gradientFactorAt<K>(T(lanes::sqrtOf(r2, k.tiny) * k.invH));
     if constexpr (Masked) {
-        const VecD lane = lanes::laneIndex();
-        f = lane + double(j) < double(end) ? f : VecD{};
+        f = lanes::firstLanes(f, int(end - j));
     } else {
         (void)end;
     }
@@ -126,8 +124,7 @@ template <KernelKind K, bool Masked, bool Viscous>
         sum.diffusion += lanes::load<T>(n.vol + j) * (lanes::load<T>(n.rho + j) - s.rho) * f;
     T coef = s.pr + lanes::load<T>(n.pr + j);
     if constexpr (Viscous) {
-        const T soft = lanes::rsqrt(T(r2 + k.eta2));
-        const T mu = k.h * vdotx * soft * soft;
+        const T mu = k.h * vdotx * lanes::recip(T(r2 + k.eta2));
         // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with <1/rho> the mean of the pair's 1/rho.
         const T viscous = (-k.alpha * 0.5 * (s.c + lanes::load<T>(n.c + j)) * mu + k.beta * mu * mu) *
                           (0.5 * (s.invRho + lanes::load<T>(n.invRho + j)));
@@ -189,11 +186,10 @@ WallSums wallSums(const Kernel& kernel, const CellList& cells, uint32_t cell, do
                        dz = z - lanes::load<VecD>(n.z + j);
             const VecD r2 = dx * dx + dy * dy + dz * dz;
             if (!lanes::anyLess(r2, kernel.support2)) continue;
-            const VecD q = r2 * lanes::rsqrt(VecD(r2 + tiny)) * invH;
-            const VecD lane = lanes::laneIndex();
-            const auto inside = lane + double(j) < double(last);
-            const VecD value = inside ? kernel.valueAt<K>(q) : VecD{};
-            const VecD f = inside ? kernel.gradientFactorAt<K>(q) : VecD{};
+            const VecD q = lanes::sqrtOf(r2, tiny) * invH;
+            const int valid = int(std::min<size_t>(last - j, lanes::kWidth));
+            const VecD value = lanes::firstLanes(kernel.valueAt<K>(q), valid);
+            const VecD f = lanes::firstLanes(kernel.gradientFactorAt<K>(q), valid);
             pw += lanes::load<VecD>(pressure + j) * value;
             w += value;
             const VecD pf = lanes::load<VecD>(n.pr + j) * f;
