@@ -225,6 +225,52 @@ TEST_CASE("Rankine's one-plane closed form gives the general return's answer", "
     CHECK(general > 2000);
 }
 
+TEST_CASE("a Rankine return is final: returning its result again changes nothing", "[material]") {
+    // An open crack's limit is 0, where a relative tolerance vanishes: the one-plane return leaves
+    // the largest principal stress at 0 to within the stress's round-off, and without the
+    // cutoff's absolute slack a fifth of these returned stresses were returned again (a second
+    // pass of updateStress for nothing). The general return on Eigen's closed-form axes is
+    // accurate to about 1e-8 of the stress, not to the slack: a second return may move it by that.
+    const RockMaterial m = studyRock();
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int onePlane = 0, open = 0, general = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const double strength = 0.5 + u(rng);
+        const double crack = m.crackStrainFull * (trial % 2 ? 1.0 + u(rng) : 1.2 * u(rng));
+        const Sym6 trial0 =
+            trial % 3 ? rotatedStress(rng, Eigen::Vector3d(-60e6 * u(rng), 8e6 * u(rng) - 4e6, 10e6 * u(rng)))
+                      : randomStress(rng, 30e6);
+        double top, mid, low;
+        Eigen::Vector3d n;
+        const bool closedForm =
+            largestPrincipal(trial0, top, mid, low, n) && mid <= tensileLimit(m, crack, strength);
+        Sym6 s = trial0;
+        double c = crack;
+        if (!returnRankine(m, strength, s, c)) continue;
+        const Sym6 once = s;
+        const double cOnce = c;
+        if (closedForm) {
+            ++onePlane;
+            open += cOnce >= m.crackStrainFull;
+            CHECK_FALSE(returnRankine(m, strength, s, c));
+            CHECK(s.xx == once.xx);
+            CHECK(s.xz == once.xz);
+            CHECK(c == cOnce);
+        } else {
+            ++general;
+            returnRankine(m, strength, s, c);
+            const double scale = stressNorm(trial0);
+            CHECK(std::abs(s.xx - once.xx) + std::abs(s.yy - once.yy) + std::abs(s.zz - once.zz) <
+                  1e-7 * scale);
+            CHECK(std::abs(c - cOnce) < 1e-7 * scale / m.pWaveModulus);
+        }
+    }
+    CHECK(onePlane > 8000);
+    CHECK(open > 4000);
+    CHECK(general > 4000);
+}
+
 TEST_CASE("uniaxial strain softening: peak sigma_t, linear softening, energy G_f / h", "[material]") {
     // Material point driven in uniaxial strain along x. Closed form: elastic to sigma_t, then the
     // stress falls linearly with the crack strain to zero at eps_f; dissipated work per volume is

@@ -257,7 +257,7 @@ TEST_CASE("column runs and node segments cover the topology exactly", "[solver][
     CHECK(next == m->numCells);
     // Every node once, in a segment or loose; a segment's column bases match the node's cells.
     std::vector<int> seen(m->numNodes, 0);
-    size_t padReads = 0, indexed = 0;
+    size_t padReads = 0, indexed = 0, halfIndexed = 0;
     next = 0;
     for (const NodeSegment& seg : t.nodeSegments) {
         CHECK(seg.first == next);
@@ -266,6 +266,12 @@ TEST_CASE("column runs and node segments cover the topology exactly", "[solver][
             CHECK(seg.length == 1);
             ++seen[seg.first];
             ++indexed;
+            // The layers it reads hold every cell it has.
+            for (int slot = 0; slot < 8; ++slot)
+                if (!(seg.layers & (slot < 4 ? 1 : 2)))
+                    CHECK(t.nodeCells[8 * seg.first + slot] == m->numCells);
+            CHECK(seg.layers != 0);
+            if (seg.layers != 3) ++halfIndexed;
             continue;
         }
         for (uint32_t r = 0; r < seg.length; ++r) {
@@ -288,6 +294,7 @@ TEST_CASE("column runs and node segments cover the topology exactly", "[solver][
     CHECK(next == m->numNodes);
     for (int s : seen) CHECK(s == 1);
     CHECK(indexed > 0);
+    CHECK(halfIndexed > 0);
     CHECK(padReads > 0);
 }
 

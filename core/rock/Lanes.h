@@ -101,8 +101,14 @@ template <class T>
 }
 [[gnu::always_inline]] inline void storeFirst(double* p, VecD v, int valid) {
     if (valid >= kWidth) return store(p, v);
-#ifdef __AVX512F__
+#if defined(__AVX512F__)
     _mm512_mask_storeu_pd(p, __mmask8((1u << valid) - 1u), (__m512d)v);
+#elif defined(__AVX2__)
+    // AVX's masked store writes nothing in the masked lanes (and cannot fault there); a loop over
+    // the lanes spilled the vector and copied it in some twenty instructions.
+    static_assert(kWidth == 4, "four doubles in one AVX register");
+    const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
+    _mm256_maskstore_pd(p, _mm256_cmpgt_epi64(_mm256_set1_epi64x(valid), lane), (__m256d)v);
 #else
     for (int l = 0; l < valid; ++l) p[l] = v[l];
 #endif
@@ -114,6 +120,9 @@ template <class T>
     if (valid >= kWidth) return store(p, v);
 #if defined(__AVX512F__) && defined(__AVX512VL__)
     _mm256_mask_storeu_ps(p, __mmask8((1u << valid) - 1u), (__m256)v);
+#elif defined(__AVX__) && !defined(__AVX512F__)
+    const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+    _mm_maskstore_ps(p, _mm_cmpgt_epi32(_mm_set1_epi32(valid), lane), (__m128)v);
 #else
     for (int l = 0; l < valid; ++l) p[l] = v[l];
 #endif
@@ -134,7 +143,16 @@ template <class T>
     return double(v);
 }
 [[gnu::always_inline]] inline VecD toDouble(VecF v) {
+    // GCC 12 splits __builtin_convertvector from four floats to four doubles into two halves
+    // and a shuffle (five instructions, not one); the intrinsic is the one conversion.
+#if defined(__AVX512F__)
+    return (VecD)_mm512_cvtps_pd((__m256)v);
+#elif defined(__AVX__)
+    static_assert(kWidth == 4, "four floats to four doubles in one AVX register");
+    return (VecD)_mm256_cvtps_pd((__m128)v);
+#else
     return __builtin_convertvector(v, VecD);
+#endif
 }
 [[gnu::always_inline]] inline float toFloat(double v) {
     return static_cast<float>(v);
@@ -221,6 +239,22 @@ template <class T>
     bool any = false;
     for (int l = 0; l < kWidth; ++l) any = any || a[l] < b;
     return any;
+#endif
+}
+
+/// The lanes of a mask as bits, lane l at bit l.
+[[gnu::always_inline]] inline unsigned laneBits(bool m) {
+    return m ? 1u : 0u;
+}
+[[gnu::always_inline]] inline unsigned laneBits(VecM m) {
+#if defined(__AVX512F__)
+    return _mm512_test_epi64_mask((__m512i)m, (__m512i)m);
+#elif defined(__AVX__)
+    return unsigned(_mm256_movemask_pd((__m256d)m));
+#else
+    unsigned bits = 0;
+    for (int l = 0; l < kWidth; ++l) bits |= m[l] ? 1u << l : 0u;
+    return bits;
 #endif
 }
 

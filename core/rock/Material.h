@@ -109,20 +109,25 @@ template <class T>
     return s.xx + s.yy + s.zz;
 }
 
-/// sqrt(J2) of a stress.
+/// J2 of a stress (not below 0).
 template <class T>
-[[gnu::always_inline]] inline T sqrtJ2(const Sym6T<T>& s) {
+[[gnu::always_inline]] inline T secondInvariant(const Sym6T<T>& s) {
     const T p = trace(s) / 3.0;
     const T dx = s.xx - p, dy = s.yy - p, dz = s.zz - p;
     const T j2 = 0.5 * (dx * dx + dy * dy + dz * dz) + s.xy * s.xy + s.yz * s.yz + s.xz * s.xz;
-    return lanes::vsqrt(lanes::vmax(j2, T{} + 0.0));
+    return lanes::vmax(j2, T{} + 0.0);
+}
+
+/// sqrt(J2) of a stress.
+template <class T>
+[[gnu::always_inline]] inline T sqrtJ2(const Sym6T<T>& s) {
+    return lanes::vsqrt(secondInvariant(s));
 }
 
 /// Elastic strain energy density 1/2 sigma : C^-1 : sigma = p^2 / (2K) + J2 / (2G), J/m^3.
 inline double elasticEnergyDensity(const RockMaterial& m, const Sym6& s) {
     const double p = trace(s) / 3.0;
-    const double q = sqrtJ2(s);
-    return p * p / (2.0 * m.bulk) + q * q / (2.0 * m.shear);
+    return p * p / (2.0 * m.bulk) + secondInvariant(s) / (2.0 * m.shear);
 }
 
 /// Current DP cohesion term for equivalent plastic strain `epsP`, scaled by the cell's strength.
@@ -136,6 +141,15 @@ template <class T>
 template <class T>
 [[gnu::always_inline]] inline T tensileLimit(const RockMaterial& m, T crack, T strength) {
     return strength * m.tensileStrength * lanes::vmax(1.0 - crack * m.invCrackStrainFull, T{} + 0.0);
+}
+
+/// Stress above the tensile limit that the cutoff leaves alone, Pa: 1e-10 of the cell's tensile
+/// strength. Below it the excess is round-off: the one-plane return leaves the largest principal
+/// stress at the limit to within a few ulps of the stress, which at an open crack's limit of 0 is
+/// an absolute error that a relative tolerance cannot absorb.
+template <class T>
+[[gnu::always_inline]] inline T cutoffSlack(const RockMaterial& m, T strength) {
+    return 1.0e-10 * m.tensileStrength * strength;
 }
 
 /// Drucker-Prager return. Updates `s` and `epsP`; returns true when the stress was returned.
@@ -267,7 +281,7 @@ inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double l
     Eigen::Vector3d sig;
     Eigen::Matrix3d vec;
     principal(s, sig, vec);
-    if (sig(2) <= limit * (1.0 + 1.0e-12)) return false;
+    if (sig(2) <= limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength)) return false;
 
     const double lam = m.lambda, c11 = m.pWaveModulus;
     const double hSoft = crack < m.crackStrainFull ? -strength * m.tensileStrength / m.crackStrainFull : 0.0;
@@ -338,7 +352,7 @@ inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double l
 /// The general case of returnRankine (any number of open planes), the cheap check first.
 inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s, double& crack) {
     const double limit = tensileLimit(m, crack, strength);
-    if (principalsAtMost(s, limit * (1.0 + 1.0e-12))) return false;
+    if (principalsAtMost(s, limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength))) return false;
     return returnRankineOnAxes(m, strength, limit, s, crack);
 }
 
@@ -350,12 +364,12 @@ inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s
 /// returnRankineGeneral, which gives the same answer for this case (a test checks it).
 inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, double& crack) {
     const double limit = tensileLimit(m, crack, strength);
-    if (principalsAtMost(s, limit * (1.0 + 1.0e-12))) return false;
+    if (principalsAtMost(s, limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength))) return false;
     double top, mid, low;
     Eigen::Vector3d n;
     if (!largestPrincipal(s, top, mid, low, n) || mid > limit)
         return returnRankineOnAxes(m, strength, limit, s, crack);
-    if (top <= limit * (1.0 + 1.0e-12)) return false;
+    if (top <= limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength)) return false;
     const double lam = m.lambda, c11 = m.pWaveModulus, g2 = c11 - lam;
     double target = limit;
     double slope = crack < m.crackStrainFull ? -strength * m.tensileStrength / m.crackStrainFull : 0.0;
@@ -398,7 +412,8 @@ template <class T>
     const T I1 = trace(s);
     const T q = sqrtJ2(s);
     const lanes::MaskOf<T> insideCone = m.beta * I1 + q <= dpKappa(m, epsP, strength);
-    const lanes::MaskOf<T> belowCutoff = principalsAtMost(s, tensileLimit(m, crack, strength));
+    const lanes::MaskOf<T> belowCutoff =
+        principalsAtMost(s, tensileLimit(m, crack, strength) + cutoffSlack(m, strength));
     return lanes::MaskOf<T>(insideCone & belowCutoff);
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace jetpick {
@@ -97,6 +98,25 @@ inline void gatherNode(const GatherView& g, size_t n, double& fx, double& fy, do
     addCell<5>(g, c[5], f);
     addCell<6>(g, c[6], f);
     addCell<7>(g, c[7], f);
+    nodeForce(g, f, fx, fy, fz);
+}
+
+/// gatherNode for an indexed node: the layers of its cells that exist (NodeSegment::layers).
+inline void gatherIndexed(const GatherView& g, size_t n, uint8_t layers, double& fx, double& fy, double& fz) {
+    const uint32_t* c = g.nodeCells + hex::kNodes * n;
+    NodeSums<double> f;
+    if (layers & 1) {
+        addCell<0>(g, c[0], f);
+        addCell<1>(g, c[1], f);
+        addCell<2>(g, c[2], f);
+        addCell<3>(g, c[3], f);
+    }
+    if (layers & 2) {
+        addCell<4>(g, c[4], f);
+        addCell<5>(g, c[5], f);
+        addCell<6>(g, c[6], f);
+        addCell<7>(g, c[7], f);
+    }
     nodeForce(g, f, fx, fy, fz);
 }
 
@@ -390,12 +410,25 @@ struct NodeAdvance {
             cells = count[n];
             w = dt * invMass[count[n]];
         } else {
+#if defined(__AVX2__) && !defined(__AVX512F__)
+            // The four counts in one load (the array's padding covers the lanes past the end),
+            // those past `valid` (another segment's or the padding's) zeroed, their masses
+            // gathered from the table.
+            static_assert(lanes::kWidth == 4, "four counts to four lanes");
+            int32_t packed;
+            std::memcpy(&packed, count + n, sizeof packed);
+            const __m128i live = _mm_cmpgt_epi32(_mm_set1_epi32(valid), _mm_setr_epi32(0, 1, 2, 3));
+            const __m128i c = _mm_and_si128(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed)), live);
+            cells = T(_mm256_cvtepi32_pd(c));
+            w = dt * T(_mm256_i32gather_pd(invMass, c, sizeof(double)));
+#else
             for (int l = 0; l < lanes::kWidth; ++l) {
                 // Past `valid` the counts may be another segment's or the padding's: read none.
                 const uint8_t c = l < valid ? count[n + l] : 0;
                 cells[l] = c;
                 w[l] = dt * invMass[c];
             }
+#endif
         }
         const T ox = load<T>(vx + n), oy = load<T>(vy + n), oz = load<T>(vz + n);
         const T nx = ox + w * fx, ny = oy + w * fy, nz = oz + w * fz;
@@ -461,7 +494,7 @@ void nodePhase(RockModel& m) {
             const NodeSegment& seg = segments[si];
             if (seg.indexed) {
                 double fx, fy, fz;
-                gatherNode(g, seg.first, fx, fy, fz);
+                gatherIndexed(g, seg.first, seg.layers, fx, fy, fz);
                 kinetic2 += advance(seg.first, fx, fy, fz);
                 continue;
             }
@@ -659,7 +692,10 @@ template <class T>
                   2.0 * ((old.xy + s.xy) * de.xy + (old.yz + s.yz) * de.yz + (old.xz + s.xz) * de.xz));
 }
 
-constexpr size_t kChunk = 64; // cells of a run per cell pass (a multiple of the lane width)
+// Cells of a run per cell pass: a multiple of the lane width, and at most the bits of pass 2's
+// flags (a uint64_t).
+constexpr size_t kChunk = 64;
+static_assert(kChunk % lanes::kWidth == 0 && kChunk <= 64, "a chunk's flags fit one uint64_t");
 
 /// Pass 1 over cell e (or the lanes from e, the first `valid` of them), local index r in its run:
 /// strain increment, hourglass and bulk viscous forces, elastic trial. A cell whose trial leaves
@@ -668,15 +704,27 @@ constexpr size_t kChunk = 64; // cells of a run per cell pass (a multiple of the
 /// count as not live and store nothing but their scratch slots.
 [[gnu::always_inline]] inline void cellPass(const CellView& c, const size_t nodeBase[4], size_t r, size_t e,
                                             size_t t, double (*deOut)[kChunk + lanes::kWidth],
-                                            uint8_t* needsReturn, CellPassSums<lanes::VecD>& sums,
+                                            uint64_t& needsReturn, CellPassSums<lanes::VecD>& sums,
                                             int valid = lanes::kWidth) {
     using T = lanes::VecD;
     using lanes::load;
     const auto store = [valid](auto* p, auto v) { lanes::storeFirst(p, v, valid); };
     using Mask = lanes::MaskOf<T>;
     Mask live;
+#if defined(__AVX2__) && !defined(__AVX512F__)
+    // The four status bytes in one load (past the run they are the next cells' or the array's
+    // padding), compared as 32-bit lanes and widened to the mask.
+    static_assert(lanes::kWidth == 4, "four status bytes to four lanes");
+    int32_t packed;
+    std::memcpy(&packed, c.status + e, sizeof packed);
+    const __m128i active = _mm_cmpeq_epi32(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed)),
+                                           _mm_set1_epi32(static_cast<int>(CellStatus::Active)));
+    const __m128i first = _mm_cmpgt_epi32(_mm_set1_epi32(valid), _mm_setr_epi32(0, 1, 2, 3));
+    live = Mask(_mm256_cvtepi32_epi64(_mm_and_si128(active, first)));
+#else
     for (int l = 0; l < lanes::kWidth; ++l)
         live[l] = l < valid && c.status[e + l] == static_cast<uint8_t>(CellStatus::Active) ? -1 : 0;
+#endif
     const T zero{};
     CellSums<T> k;
     // Local node a = col + 4 dz of cell r sits at nodeBase[col] + r + dz.
@@ -735,8 +783,7 @@ constexpr size_t kChunk = 64; // cells of a run per cell pass (a multiple of the
     lanes::store(deOut[3] + t, de.xy);
     lanes::store(deOut[4] + t, de.yz);
     lanes::store(deOut[5] + t, de.xz);
-    const Mask flagged = lanes::andNot(live, elastic);
-    for (int l = 0; l < lanes::kWidth; ++l) needsReturn[t + l] = flagged[l] ? 1 : 0;
+    needsReturn |= uint64_t(lanes::laneBits(lanes::andNot(live, elastic))) << t;
 }
 
 void cellPhase(RockModel& m) {
@@ -788,7 +835,7 @@ void cellPhase(RockModel& m) {
                 const size_t count = std::min<size_t>(kChunk, run.length - r0);
                 const size_t e0 = run.first + r0;
                 double de[6][kChunk + lanes::kWidth];
-                uint8_t needsReturn[kChunk + lanes::kWidth];
+                uint64_t needsReturn = 0; // bit t: cell e0 + t left the elastic trial
                 // Pass 1 in groups of kWidth cells, the remainder in one masked group.
                 size_t t = 0;
                 for (; t + lanes::kWidth <= count; t += lanes::kWidth)
@@ -796,8 +843,8 @@ void cellPhase(RockModel& m) {
                 if (t < count)
                     cellPass(c, nodeBase, r0 + t, e0 + t, t, de, needsReturn, laneSums, int(count - t));
                 // Pass 2, one by one: the flagged cells through the full update with its returns.
-                for (t = 0; t < count; ++t) {
-                    if (!needsReturn[t]) continue;
+                for (; needsReturn != 0; needsReturn &= needsReturn - 1) {
+                    t = size_t(__builtin_ctzll(needsReturn));
                     const size_t e = e0 + t;
                     const Sym6 d{de[0][t], de[1][t], de[2][t], de[3][t], de[4][t], de[5][t]};
                     const Sym6 old{c.sxx[e], c.syy[e], c.szz[e], c.sxy[e], c.syz[e], c.sxz[e]};

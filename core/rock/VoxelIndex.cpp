@@ -74,6 +74,9 @@ void buildNodeSegments(RockTopology& topo) {
             loose.first = static_cast<uint32_t>(n);
             loose.length = 1;
             loose.indexed = true;
+            loose.layers = 0;
+            for (int slot = 0; slot < hex::kNodes; ++slot)
+                if (cell(n, slot) != nc) loose.layers |= uint8_t(slot < 4 ? 1 : 2);
             topo.nodeSegments.push_back(loose);
             ++n;
             continue;

@@ -38,11 +38,14 @@ struct CellRun {
 /// and the cell above every node or neither: node r's cell below is cellBase[c] + r and its cell
 /// above cellBase[c] + r + 1. A column without cells has cellBase = the first zero pad cell
 /// (RockTopology::numPadCells). A node at the end of a column (a cell below but none above, or the
-/// reverse) is a segment of its own with `indexed` set: its cells come from nodeCells.
+/// reverse) is a segment of its own with `indexed` set: its cells come from nodeCells, from the
+/// layers it has cells in (bit 0: the cells below it, slots 0-3; bit 1: those above, slots 4-7),
+/// so that the top and the bottom of a column read four cells, not eight.
 struct NodeSegment {
     uint32_t first = 0, length = 0;
     uint32_t cellBase[4] = {};
     bool indexed = false;
+    uint8_t layers = 3;
 };
 
 /// Flat topology built from a set of cells. Cells and nodes are numbered in (i, j, k) order, k
