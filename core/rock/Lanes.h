@@ -61,6 +61,20 @@ struct FloatOf<VecD> {
     using type = VecF;
 };
 
+#if defined(__AVX2__) && !defined(__AVX512F__)
+/// Four 32-bit lanes, all bits set in the first `valid` of them and zero in the others.
+[[gnu::always_inline]] inline __m128i firstMask32(int valid) {
+    return _mm_cmpgt_epi32(_mm_set1_epi32(valid), _mm_setr_epi32(0, 1, 2, 3));
+}
+/// The four bytes at p as four 32-bit lanes, in one load (p + 3 must be readable: the lanes past
+/// a run read inside the arrays' padding).
+[[gnu::always_inline]] inline __m128i bytesAsInt32(const uint8_t* p) {
+    int32_t packed;
+    std::memcpy(&packed, p, sizeof packed);
+    return _mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed));
+}
+#endif
+
 /// Loads and stores of one lane type at p (unaligned).
 template <class T>
 [[gnu::always_inline]] inline T load(const double* p) {
@@ -120,9 +134,8 @@ template <class T>
     if (valid >= kWidth) return store(p, v);
 #if defined(__AVX512F__) && defined(__AVX512VL__)
     _mm256_mask_storeu_ps(p, __mmask8((1u << valid) - 1u), (__m256)v);
-#elif defined(__AVX__) && !defined(__AVX512F__)
-    const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
-    _mm_maskstore_ps(p, _mm_cmpgt_epi32(_mm_set1_epi32(valid), lane), (__m128)v);
+#elif defined(__AVX2__) && !defined(__AVX512F__)
+    _mm_maskstore_ps(p, firstMask32(valid), (__m128)v);
 #else
     for (int l = 0; l < valid; ++l) p[l] = v[l];
 #endif

@@ -152,6 +152,12 @@ template <class T>
     return 1.0e-10 * m.tensileStrength * strength;
 }
 
+/// The largest principal stress the returns leave alone for a tensile limit `limit`: the limit,
+/// its relative round-off and the slack.
+inline double cutoffTolerated(const RockMaterial& m, double limit, double strength) {
+    return limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength);
+}
+
 /// Drucker-Prager return. Updates `s` and `epsP`; returns true when the stress was returned.
 inline bool returnDruckerPrager(const RockMaterial& m, double strength, Sym6& s, double& epsP) {
     const double I1 = trace(s);
@@ -281,7 +287,7 @@ inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double l
     Eigen::Vector3d sig;
     Eigen::Matrix3d vec;
     principal(s, sig, vec);
-    if (sig(2) <= limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength)) return false;
+    if (sig(2) <= cutoffTolerated(m, limit, strength)) return false;
 
     const double lam = m.lambda, c11 = m.pWaveModulus;
     const double hSoft = crack < m.crackStrainFull ? -strength * m.tensileStrength / m.crackStrainFull : 0.0;
@@ -352,7 +358,7 @@ inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double l
 /// The general case of returnRankine (any number of open planes), the cheap check first.
 inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s, double& crack) {
     const double limit = tensileLimit(m, crack, strength);
-    if (principalsAtMost(s, limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength))) return false;
+    if (principalsAtMost(s, cutoffTolerated(m, limit, strength))) return false;
     return returnRankineOnAxes(m, strength, limit, s, crack);
 }
 
@@ -364,12 +370,12 @@ inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s
 /// returnRankineGeneral, which gives the same answer for this case (a test checks it).
 inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, double& crack) {
     const double limit = tensileLimit(m, crack, strength);
-    if (principalsAtMost(s, limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength))) return false;
+    if (principalsAtMost(s, cutoffTolerated(m, limit, strength))) return false;
     double top, mid, low;
     Eigen::Vector3d n;
     if (!largestPrincipal(s, top, mid, low, n) || mid > limit)
         return returnRankineOnAxes(m, strength, limit, s, crack);
-    if (top <= limit * (1.0 + 1.0e-12) + cutoffSlack(m, strength)) return false;
+    if (top <= cutoffTolerated(m, limit, strength)) return false;
     const double lam = m.lambda, c11 = m.pWaveModulus, g2 = c11 - lam;
     double target = limit;
     double slope = crack < m.crackStrainFull ? -strength * m.tensileStrength / m.crackStrainFull : 0.0;

@@ -5,7 +5,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <sstream>
 
 namespace jetpick {
@@ -415,10 +414,7 @@ struct NodeAdvance {
             // those past `valid` (another segment's or the padding's) zeroed, their masses
             // gathered from the table.
             static_assert(lanes::kWidth == 4, "four counts to four lanes");
-            int32_t packed;
-            std::memcpy(&packed, count + n, sizeof packed);
-            const __m128i live = _mm_cmpgt_epi32(_mm_set1_epi32(valid), _mm_setr_epi32(0, 1, 2, 3));
-            const __m128i c = _mm_and_si128(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed)), live);
+            const __m128i c = _mm_and_si128(lanes::bytesAsInt32(count + n), lanes::firstMask32(valid));
             cells = T(_mm256_cvtepi32_pd(c));
             w = dt * T(_mm256_i32gather_pd(invMass, c, sizeof(double)));
 #else
@@ -715,12 +711,9 @@ static_assert(kChunk % lanes::kWidth == 0 && kChunk <= 64, "a chunk's flags fit 
     // The four status bytes in one load (past the run they are the next cells' or the array's
     // padding), compared as 32-bit lanes and widened to the mask.
     static_assert(lanes::kWidth == 4, "four status bytes to four lanes");
-    int32_t packed;
-    std::memcpy(&packed, c.status + e, sizeof packed);
-    const __m128i active = _mm_cmpeq_epi32(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed)),
+    const __m128i active = _mm_cmpeq_epi32(lanes::bytesAsInt32(c.status + e),
                                            _mm_set1_epi32(static_cast<int>(CellStatus::Active)));
-    const __m128i first = _mm_cmpgt_epi32(_mm_set1_epi32(valid), _mm_setr_epi32(0, 1, 2, 3));
-    live = Mask(_mm256_cvtepi32_epi64(_mm_and_si128(active, first)));
+    live = Mask(_mm256_cvtepi32_epi64(_mm_and_si128(active, lanes::firstMask32(valid))));
 #else
     for (int l = 0; l < lanes::kWidth; ++l)
         live[l] = l < valid && c.status[e + l] == static_cast<uint8_t>(CellStatus::Active) ? -1 : 0;
