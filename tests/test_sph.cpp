@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <omp.h>
 #include <random>
 #include <set>
@@ -200,6 +201,11 @@ namespace {
 
 struct DirectRates {
     std::vector<double> ax, ay, az, drho, de;
+    /// Per particle, the sums of its pair terms' magnitudes: |coef| r for each acceleration
+    /// component, and the absolute terms of the density and energy rates. The water's own pairs
+    /// are evaluated in single precision (sph/PairLanes.h), so their round-off is a few float
+    /// epsilons of these sums, not of the rates, which cancel.
+    std::vector<double> aMag, drhoMag, deMag;
 };
 
 /// The equations of Fluid.h evaluated over all pairs, in plain scalar code.
@@ -213,8 +219,9 @@ DirectRates directRates(const ParticleSet& p, const FluidParams& fp) {
         pr[i] = fp.eos.pressure(p.rho[i], e) / (p.rho[i] * p.rho[i]);
         c[i] = fp.eos.soundSpeed(p.rho[i], e);
     }
-    DirectRates r{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n),
-                  std::vector<double>(n), std::vector<double>(n)};
+    DirectRates r;
+    for (std::vector<double>* v : {&r.ax, &r.ay, &r.az, &r.drho, &r.de, &r.aMag, &r.drhoMag, &r.deMag})
+        v->assign(n, 0.0);
     for (size_t i = 0; i < n; ++i)
         for (size_t j = 0; j < n; ++j) {
             const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
@@ -233,9 +240,13 @@ DirectRates directRates(const ParticleSet& p, const FluidParams& fp) {
             r.ax[i] -= coef * dx;
             r.ay[i] -= coef * dy;
             r.az[i] -= coef * dz;
-            r.drho[i] +=
-                m * vdotx * f + 2.0 * fp.delta * h * fp.eos.c * (m / p.rho[j]) * (p.rho[j] - p.rho[i]) * (-f);
+            const double diffusion =
+                2.0 * fp.delta * h * fp.eos.c * (m / p.rho[j]) * (p.rho[j] - p.rho[i]) * (-f);
+            r.drho[i] += m * vdotx * f + diffusion;
             r.de[i] += 0.5 * coef * vdotx;
+            r.aMag[i] += std::abs(coef) * std::sqrt(r2);
+            r.drhoMag[i] += std::abs(m * vdotx * f) + std::abs(diffusion);
+            r.deMag[i] += std::abs(0.5 * coef * vdotx);
         }
     return r;
 }
@@ -260,25 +271,33 @@ std::vector<size_t> matchByPosition(const ParticleSet& sorted, const ParticleSet
 }
 
 /// Checks the fluid's rates (its particles sorted by cell) against a direct answer for `start`
-/// (in the original order) to 1e-11 of each rate's largest value.
+/// (in the original order): each rate of each particle to kFloatTerms float epsilons of the sum of
+/// its terms' magnitudes. The float pairs' inputs are rounded too (positions to a float of their
+/// distance from the water's first particle, some ten spacings here), which with the twenty-odd
+/// operations of a term gave at most 6 float epsilons; a wrong term or a lost factor misses by
+/// the term itself.
 void checkRatesAgainst(WcsphFluid& fluid, const ParticleSet& start, const DirectRates& direct) {
+    constexpr double kFloatTerms = 32.0;
+    const double eps = std::numeric_limits<float>::epsilon();
     const std::vector<size_t> from = matchByPosition(fluid.particles(), start);
-    double worstA = 0, scaleA = 0, worstRho = 0, scaleRho = 0, worstE = 0, scaleE = 0;
+    double worstA = 0, worstRho = 0, worstE = 0, scaleA = 0;
     for (size_t k = 0; k < from.size(); ++k) {
         const size_t i = from[k];
-        worstA = std::max({worstA, std::abs(fluid.accelerationX()[k] - direct.ax[i]),
-                           std::abs(fluid.accelerationY()[k] - direct.ay[i]),
-                           std::abs(fluid.accelerationZ()[k] - direct.az[i])});
+        const double errA = std::max({std::abs(fluid.accelerationX()[k] - direct.ax[i]),
+                                      std::abs(fluid.accelerationY()[k] - direct.ay[i]),
+                                      std::abs(fluid.accelerationZ()[k] - direct.az[i])});
+        worstA = std::max(worstA, errA / (eps * direct.aMag[i]));
+        worstRho =
+            std::max(worstRho, std::abs(fluid.densityRate()[k] - direct.drho[i]) / (eps * direct.drhoMag[i]));
+        worstE = std::max(worstE, std::abs(fluid.energyRate()[k] - direct.de[i]) / (eps * direct.deMag[i]));
         scaleA = std::max({scaleA, std::abs(direct.ax[i]), std::abs(direct.ay[i]), std::abs(direct.az[i])});
-        worstRho = std::max(worstRho, std::abs(fluid.densityRate()[k] - direct.drho[i]));
-        scaleRho = std::max(scaleRho, std::abs(direct.drho[i]));
-        worstE = std::max(worstE, std::abs(fluid.energyRate()[k] - direct.de[i]));
-        scaleE = std::max(scaleE, std::abs(direct.de[i]));
     }
     CHECK(scaleA > 0);
-    CHECK(worstA < 1e-11 * scaleA);
-    CHECK(worstRho < 1e-11 * scaleRho);
-    CHECK(worstE < 1e-11 * scaleE);
+    CHECK(worstA < kFloatTerms);
+    CHECK(worstRho < kFloatTerms);
+    CHECK(worstE < kFloatTerms);
+    UNSCOPED_INFO("rates' worst errors in float epsilons of the terms: a " << worstA << ", rho " << worstRho
+                                                                           << ", e " << worstE);
 }
 
 } // namespace
@@ -443,6 +462,9 @@ TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates
                 direct.az[i] -= coef * dz;
                 direct.drho[i] += m * vdotx * f;
                 direct.de[i] += coef * vdotx;
+                direct.aMag[i] += std::abs(coef) * std::sqrt(r2);
+                direct.drhoMag[i] += std::abs(m * vdotx * f);
+                direct.deMag[i] += std::abs(coef * vdotx);
             }
         checkRatesAgainst(fluid, start, direct);
     }

@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
+#include <utility>
 #if defined(__AVX512F__) || defined(__AVX__)
 #include <immintrin.h>
 #endif
@@ -50,6 +52,22 @@ using MaskOf = typename MaskOfT<T>::type;
 [[gnu::always_inline]] inline VecM andNot(VecM a, VecM b) {
     return a & ~b;
 }
+
+/// The element type of a lane type (double, float, or a vector of them).
+template <class T>
+struct ScalarOfT {
+    using type = std::decay_t<decltype(std::declval<T>()[0])>;
+};
+template <>
+struct ScalarOfT<double> {
+    using type = double;
+};
+template <>
+struct ScalarOfT<float> {
+    using type = float;
+};
+template <class T>
+using ScalarOf = typename ScalarOfT<T>::type;
 
 /// The float type that goes with a lane type.
 template <class T>

@@ -1,5 +1,7 @@
 #include "sph/Fluid.h"
 
+#include "sph/PairLanes.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -75,41 +77,122 @@ void WcsphFluid::cullWalls() {
 
 namespace {
 
-/// What particle i brings to its sums.
-struct Self {
-    double x, y, z, vx, vy, vz, rho, pr, c, invRho;
+using pairlanes::VecP;
+
+/// What water particle i brings to its water pairs, in single precision: its position from the
+/// water's float origin (the arrays' first particle), its velocity, its density less rho0, p/rho^2,
+/// sound speed and 1/rho.
+struct SelfF {
+    float x, y, z, vx, vy, vz, rho, pr, c, invRho;
 };
 
-/// The gathered neighbour arrays.
+/// The gathered water arrays in single precision (GatheredF).
+struct NeighboursF {
+    const float *x, *y, *z, *vx, *vy, *vz, *rho, *vol, *pr, *c, *invRho;
+};
+
+/// Particle i's water-pair sums. The pair forces' terms are summed in double (pairlanes::
+/// addWidened), so that the two sides of a pair cancel exactly; the rates' in float lanes. All are
+/// without the kernel's gradScale (the sums times gradScale are the sums with F).
+struct SumsF {
+    VecP drho{}, diffusion{}, de{};
+    VecD fx{}, fy{}, fz{}; ///< sum_j coef_ij x_ij, the negated accelerations over m gradScale
+};
+
+struct ConstantsF {
+    float support2, invH, h, eta2, alpha, beta;
+};
+
+/// Adds the water pairs (i, j..j + pairlanes::kWidth - 1); with Masked, lanes at or past `end` are
+/// left out. The same operations on the same float inputs from both sides of a pair give its
+/// force term exactly negated.
+template <KernelKind K, bool Masked>
+[[gnu::always_inline]] inline void addWaterPairs(const SelfF& s, const NeighboursF& n, size_t j, size_t end,
+                                                 const Kernel& kernel, const ConstantsF& k, SumsF& sum) {
+    using T = VecP;
+    const T dx = s.x - pairlanes::load(n.x + j), dy = s.y - pairlanes::load(n.y + j),
+            dz = s.z - pairlanes::load(n.z + j);
+    const T r2 = dx * dx + dy * dy + dz * dz;
+    // Lanes outside the support contribute nothing: skip a chunk that has none inside.
+    if (!pairlanes::anyLess(r2, k.support2)) return;
+    T f = kernel.gradientShapeAt<K>(T(pairlanes::vsqrt(r2) * k.invH)); // the self pair: x_ij = 0
+    if constexpr (Masked) {
+        f = pairlanes::firstLanes(f, int(end - j));
+    } else {
+        (void)end;
+    }
+    const T dvx = s.vx - pairlanes::load(n.vx + j), dvy = s.vy - pairlanes::load(n.vy + j),
+            dvz = s.vz - pairlanes::load(n.vz + j);
+    const T vdotx = dvx * dx + dvy * dy + dvz * dz;
+    sum.drho += vdotx * f;
+    sum.diffusion += pairlanes::load(n.vol + j) * (pairlanes::load(n.rho + j) - s.rho) * f;
+    const T mu = k.h * vdotx / (r2 + k.eta2);
+    // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with <1/rho> the mean of the pair's 1/rho.
+    const T viscous = (-k.alpha * 0.5f * (s.c + pairlanes::load(n.c + j)) * mu + k.beta * mu * mu) *
+                      (0.5f * (s.invRho + pairlanes::load(n.invRho + j)));
+    T coef = s.pr + pairlanes::load(n.pr + j);
+    coef += vdotx < 0.0f ? viscous : T{};
+    coef *= f;
+    pairlanes::addWidened(sum.fx, T(coef * dx));
+    pairlanes::addWidened(sum.fy, T(coef * dy));
+    pairlanes::addWidened(sum.fz, T(coef * dz));
+    sum.de += coef * vdotx;
+}
+
+/// Particle i's water sums over its nine neighbour ranges; returns the pairs evaluated.
+template <KernelKind K>
+size_t sumWater(const SelfF& self, const CellList& cells, uint32_t cell, const NeighboursF& neighbours,
+                const Kernel& kernel, const ConstantsF& constants, SumsF& sums) {
+    // Local copies: the sums stay in registers and the array pointers need no reload after each
+    // update (through references the compiler must assume they alias).
+    const SelfF s = self;
+    const NeighboursF nb = neighbours;
+    const ConstantsF k = constants;
+    SumsF v = sums;
+    size_t pairs = 0;
+    for (const auto& range : cells.neighbourRanges(cell)) {
+        const size_t first = range[0], last = range[1];
+        size_t j = first;
+        for (; j + pairlanes::kWidth <= last; j += pairlanes::kWidth)
+            addWaterPairs<K, false>(s, nb, j, last, kernel, k, v);
+        if (j < last) addWaterPairs<K, true>(s, nb, j, last, kernel, k, v);
+        pairs += last - first;
+    }
+    sums = v;
+    return pairs;
+}
+
+/// What water particle i brings to its wall pairs, in double.
+struct Self {
+    double x, y, z, vx, vy, vz, pr;
+};
+
+/// The gathered neighbour arrays in double (the walls'; the water's positions and p/rho^2 for the
+/// walls' sums).
 struct Neighbours {
     const double *x, *y, *z, *vx, *vy, *vz, *rho, *vol, *pr, *c, *invRho;
 };
 
-/// Sums of particle i, one lane set per lane type.
-template <class T>
+/// Sums of particle i over its wall pairs.
 struct Sums {
-    T drho{}, diffusion{}, ax{}, ay{}, az{}, de{};
+    VecD drho{}, ax{}, ay{}, az{}, de{};
 };
 
 struct Constants {
     Kernel kernel;
-    double h, invH, eta2, tiny, alpha, beta, mass;
+    double invH, tiny;
 };
 
-/// Adds the pairs (i, j..j+7); with Masked, lanes at or past `end` are left out. Without Viscous
-/// the pairs carry no artificial viscosity and no density diffusion: the walls' pairs (a wall
-/// particle has no volume; Constants' alpha and beta are not read).
-template <KernelKind K, bool Masked, bool Viscous>
-[[gnu::always_inline]] inline void addPairs(const Self& s, const Neighbours& n, size_t j, size_t end,
-                                            const Constants& k, Sums<VecD>& sum) {
+/// Adds the wall pairs (i, j..j + kWidth - 1); with Masked, lanes at or past `end` are left out.
+/// Inviscid: no artificial viscosity and no density diffusion (a wall particle has no volume).
+template <KernelKind K, bool Masked>
+[[gnu::always_inline]] inline void addWallPairs(const Self& s, const Neighbours& n, size_t j, size_t end,
+                                                const Constants& k, Sums& sum) {
     using T = VecD;
     const T xj = lanes::load<T>(n.x + j), yj = lanes::load<T>(n.y + j), zj = lanes::load<T>(n.z + j);
     const T dx = s.x - xj, dy = s.y - yj, dz = s.z - zj;
     const T r2 = dx * dx + dy * dy + dz * dz;
-    // Lanes outside the support contribute nothing: skip a chunk that has none inside.
     if (!lanes::anyLess(r2, k.kernel.support2)) return;
-    // q = r/h and 1/(r^2 + eta^2) with the cheapest instructions of the machine (lanes::sqrtOf,
-    // lanes::recip); the self pair's terms all carry x_ij = 0.
     T f = k.kernel.gradientFactorAt<K>(T(lanes::sqrtOf(r2, k.tiny) * k.invH));
     if constexpr (Masked) {
         f = lanes::firstLanes(f, int(end - j));
@@ -120,16 +203,7 @@ template <KernelKind K, bool Masked, bool Viscous>
             dvz = s.vz - lanes::load<T>(n.vz + j);
     const T vdotx = dvx * dx + dvy * dy + dvz * dz;
     sum.drho += vdotx * f;
-    if constexpr (Viscous)
-        sum.diffusion += lanes::load<T>(n.vol + j) * (lanes::load<T>(n.rho + j) - s.rho) * f;
     T coef = s.pr + lanes::load<T>(n.pr + j);
-    if constexpr (Viscous) {
-        const T mu = k.h * vdotx * lanes::recip(T(r2 + k.eta2));
-        // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with <1/rho> the mean of the pair's 1/rho.
-        const T viscous = (-k.alpha * 0.5 * (s.c + lanes::load<T>(n.c + j)) * mu + k.beta * mu * mu) *
-                          (0.5 * (s.invRho + lanes::load<T>(n.invRho + j)));
-        coef += vdotx < 0.0 ? viscous : T{};
-    }
     coef *= f;
     sum.ax -= coef * dx;
     sum.ay -= coef * dy;
@@ -137,24 +211,21 @@ template <KernelKind K, bool Masked, bool Viscous>
     sum.de += coef * vdotx;
 }
 
-/// Particle i's sums over its nine neighbour ranges, kWidth lanes at a time; returns the pairs
+/// Particle i's sums over the wall particles in its nine neighbour ranges; returns the pairs
 /// evaluated.
-template <KernelKind K, bool Viscous>
-size_t sumParticle(const Self& self, const CellList& cells, uint32_t cell, const Neighbours& neighbours,
-                   const Constants& constants, Sums<VecD>& sums) {
-    // Local copies: the sums stay in registers and the array pointers need no reload after each
-    // update (through references the compiler must assume they alias).
+template <KernelKind K>
+size_t sumWalls(const Self& self, const CellList& cells, uint32_t cell, const Neighbours& neighbours,
+                const Constants& constants, Sums& sums) {
     const Self s = self;
     const Neighbours nb = neighbours;
     const Constants k = constants;
-    Sums<VecD> v = sums;
+    Sums v = sums;
     size_t pairs = 0;
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t first = range[0], last = range[1];
         size_t j = first;
-        for (; j + lanes::kWidth <= last; j += lanes::kWidth)
-            addPairs<K, false, Viscous>(s, nb, j, last, k, v);
-        if (j < last) addPairs<K, true, Viscous>(s, nb, j, last, k, v);
+        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addWallPairs<K, false>(s, nb, j, last, k, v);
+        if (j < last) addWallPairs<K, true>(s, nb, j, last, k, v);
         pairs += last - first;
     }
     sums = v;
@@ -212,6 +283,14 @@ WallSums wallSums(const Kernel& kernel, const CellList& cells, uint32_t cell, do
 
 } // namespace
 
+void WcsphFluid::GatheredF::resize(size_t n) {
+    // Every entry below n is written by the fetch; the spare lanes are zero.
+    for (std::vector<float>* g : {&x, &y, &z, &vx, &vy, &vz, &rho, &vol, &pr, &c, &invRho}) {
+        g->resize(n + size_t(pairlanes::kWidth));
+        std::fill(g->begin() + std::ptrdiff_t(n), g->end(), 0.0f);
+    }
+}
+
 void WcsphFluid::Gathered::resize(size_t n) {
     // Every entry below n is written by the fetch; the spare lanes are zero.
     for (std::vector<double>* g : {&x, &y, &z, &vx, &vy, &vz, &rho, &vol, &pr, &c, &invRho}) {
@@ -220,27 +299,17 @@ void WcsphFluid::Gathered::resize(size_t n) {
     }
 }
 
-namespace {
-
-Neighbours view(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
-                const std::vector<double>& vx, const std::vector<double>& vy, const std::vector<double>& vz,
-                const std::vector<double>& rho, const std::vector<double>& vol, const std::vector<double>& pr,
-                const std::vector<double>& c, const std::vector<double>& invRho) {
-    return {x.data(),   y.data(),   z.data(),  vx.data(), vy.data(),    vz.data(),
-            rho.data(), vol.data(), pr.data(), c.data(),  invRho.data()};
-}
-
-} // namespace
-
 void WcsphFluid::computeRates() {
     ParticleSet& p = mParticles;
     const size_t n = p.size();
     const WaterEos& eos = mParams.eos;
     const double h = mKernel.h;
-    const Constants k{mKernel, h, 1.0 / h, 0.01 * h * h, 1e-12 * h * h, mParams.alpha, mParams.beta, mMass};
-    // Water-wall pairs are inviscid (sumParticle<K, false>): the wall is free-slip (water's own
-    // viscosity is negligible at these Reynolds numbers, and the artificial viscosity of a sliding
-    // pair has a normal part that lifts the film off the wall).
+    const Constants k{mKernel, 1.0 / h, 1e-12 * h * h};
+    const ConstantsF kf{float(mKernel.support2), float(1.0 / h),       float(h),
+                        float(0.01 * h * h),     float(mParams.alpha), float(mParams.beta)};
+    // Water-wall pairs are inviscid (sumWalls): the wall is free-slip (water's own viscosity is
+    // negligible at these Reynolds numbers, and the artificial viscosity of a sliding pair has a
+    // normal part that lifts the film off the wall).
     const bool wendland = mKernel.kind == KernelKind::WendlandC2;
 
     // Sort the water by cell; sort the wall particles within reach into the same cells.
@@ -261,11 +330,16 @@ void WcsphFluid::computeRates() {
     const std::vector<uint32_t>& wallCell = mWallCells.sortedCell();
     const size_t nw = mWallCells.order().size();
 
-    // Fetch the water: EOS and the padded neighbour arrays.
-    Gathered& g = mFluidG;
+    // Fetch the water: EOS, the single-precision arrays of its own pairs (positions from the
+    // first particle's, so that a float keeps 1e-7 of the cloud's size, not of the coordinates),
+    // and the double positions and p/rho^2 of the walls' sums.
+    GatheredF& g = mFluidF;
     g.resize(n);
+    for (std::vector<double>* r : {&mFluidX, &mFluidY, &mFluidZ, &mFluidPr, &mPressurePadded})
+        r->assign(n + size_t(lanes::kWidth), 0.0);
     mPressure.resize(n);
-    mPressurePadded.assign(n + size_t(lanes::kWidth), 0.0);
+    const std::array<double, 3> origin =
+        n > 0 ? std::array<double, 3>{p.x[0], p.y[0], p.z[0]} : std::array<double, 3>{};
     double maxSound = 0;
 #pragma omp parallel for schedule(static) reduction(max : maxSound)
     for (size_t i = 0; i < n; ++i) {
@@ -273,11 +347,30 @@ void WcsphFluid::computeRates() {
         double pressure, c;
         eos.state(rho, energyPerVolume, pressure, c);
         mPressure[i] = mPressurePadded[i] = pressure;
-        g.set(i, p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], rho, mMass / rho, pressure, c);
+        const double pr = pressure / (rho * rho);
+        mFluidX[i] = p.x[i];
+        mFluidY[i] = p.y[i];
+        mFluidZ[i] = p.z[i];
+        mFluidPr[i] = pr;
+        g.x[i] = float(p.x[i] - origin[0]);
+        g.y[i] = float(p.y[i] - origin[1]);
+        g.z[i] = float(p.z[i] - origin[2]);
+        g.vx[i] = float(p.vx[i]);
+        g.vy[i] = float(p.vy[i]);
+        g.vz[i] = float(p.vz[i]);
+        g.rho[i] = float(rho - eos.rho0);
+        g.vol[i] = float(mMass / rho);
+        g.pr[i] = float(pr);
+        g.c[i] = float(c);
+        g.invRho[i] = float(1.0 / rho);
         maxSound = std::max(maxSound, c);
     }
     mMaxSound = maxSound;
-    const Neighbours fluidNb = view(g.x, g.y, g.z, g.vx, g.vy, g.vz, g.rho, g.vol, g.pr, g.c, g.invRho);
+    const NeighboursF fluidF{g.x.data(),  g.y.data(),  g.z.data(),     g.vx.data(),
+                             g.vy.data(), g.vz.data(), g.rho.data(),   g.vol.data(),
+                             g.pr.data(), g.c.data(),  g.invRho.data()};
+    const Neighbours fluidNb{mFluidX.data(), mFluidY.data(), mFluidZ.data(),  nullptr, nullptr, nullptr,
+                             nullptr,        nullptr,        mFluidPr.data(), nullptr, nullptr};
 
     // Fetch the walls: the Shepard average of the water's pressure around each (Adami et al.),
     // and, in the same pass, the water's force on each: the same pair terms as the water's loop
@@ -286,7 +379,7 @@ void WcsphFluid::computeRates() {
     Gathered& wg = mWallG;
     wg.resize(nw);
     for (std::vector<double>* r : {&mWallFx, &mWallFy, &mWallFz, &mWallP}) r->assign(mWall.size(), 0.0);
-    const double mass2 = k.mass * k.mass;
+    const double mass2 = mMass * mMass;
     size_t wallPairs = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : wallPairs)
     for (size_t w = 0; w < nw; ++w) {
@@ -299,9 +392,8 @@ void WcsphFluid::computeRates() {
         const bool wet = sums.w > 0.0; // any water within the support
         const double pw = wet ? std::max(sums.pw / sums.w, eos.cavitation) : 0.0;
         const double rho = wet ? eos.densityAt(pw) : eos.rho0;
-        // Volume 0: no density diffusion across a wall.
-        // The sound speed of a wall particle enters only the artificial viscosity, which is off
-        // on water-wall pairs: the reference one does.
+        // Volume 0: no density diffusion across a wall. The sound speed of a wall particle would
+        // enter only the artificial viscosity, which is off on water-wall pairs: the reference one.
         wg.set(w, mWall.x[o], mWall.y[o], mWall.z[o], mWall.vx[o], mWall.vy[o], mWall.vz[o], rho, 0.0, pw,
                eos.c);
         if (!wet) continue; // no water within reach: no force
@@ -312,34 +404,38 @@ void WcsphFluid::computeRates() {
         mWallFz[o] = -mass2 * (pwall * sums.fx[2] + sums.pfx[2]);
         mWallP[o] = pw;
     }
-    const Neighbours wallNb =
-        view(wg.x, wg.y, wg.z, wg.vx, wg.vy, wg.vz, wg.rho, wg.vol, wg.pr, wg.c, wg.invRho);
+    const Neighbours wallNb{wg.x.data(),  wg.y.data(),  wg.z.data(),     wg.vx.data(),
+                            wg.vy.data(), wg.vz.data(), wg.rho.data(),   wg.vol.data(),
+                            wg.pr.data(), wg.c.data(),  wg.invRho.data()};
 
     for (std::vector<double>* r : {&mAx, &mAy, &mAz, &mDrho, &mDe}) r->resize(n); // each written below
 
-    // Loop over the water: each particle sums its water and wall neighbours, kWidth lanes at a time.
-    const double diffusionScale = 2.0 * mParams.delta * h * eos.c;
+    // Loop over the water: each particle sums its water pairs (in float lanes) and its wall pairs
+    // (in double lanes).
+    const double diffusionScale = 2.0 * mParams.delta * h * eos.c, m = mMass, mg = mMass * mKernel.gradScale;
     size_t pairs = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
     for (size_t i = 0; i < n; ++i) {
-        const Self s{g.x[i],  g.y[i],   g.z[i],  g.vx[i], g.vy[i],
-                     g.vz[i], g.rho[i], g.pr[i], g.c[i],  g.invRho[i]};
-        Sums<VecD> v, vw; // the water pairs, the wall pairs
+        const SelfF sf{g.x[i],  g.y[i],   g.z[i],  g.vx[i], g.vy[i],
+                       g.vz[i], g.rho[i], g.pr[i], g.c[i],  g.invRho[i]};
+        SumsF v;
+        Sums vw;
         const uint32_t cell = fluidCell[i];
-        pairs += wendland ? sumParticle<KernelKind::WendlandC2, true>(s, mCells, cell, fluidNb, k, v)
-                          : sumParticle<KernelKind::CubicSpline, true>(s, mCells, cell, fluidNb, k, v);
-        if (nw > 0)
-            pairs += wendland
-                         ? sumParticle<KernelKind::WendlandC2, false>(s, mWallCells, cell, wallNb, k, vw)
-                         : sumParticle<KernelKind::CubicSpline, false>(s, mWallCells, cell, wallNb, k, vw);
+        pairs += wendland ? sumWater<KernelKind::WendlandC2>(sf, mCells, cell, fluidF, mKernel, kf, v)
+                          : sumWater<KernelKind::CubicSpline>(sf, mCells, cell, fluidF, mKernel, kf, v);
+        if (nw > 0) {
+            const Self s{p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], mFluidPr[i]};
+            pairs += wendland ? sumWalls<KernelKind::WendlandC2>(s, mWallCells, cell, wallNb, k, vw)
+                              : sumWalls<KernelKind::CubicSpline>(s, mWallCells, cell, wallNb, k, vw);
+        }
         // Combine. The work of a water pair is shared by its two particles; that of a wall pair
         // goes to the water particle alone (the wall has no energy), see the header.
-        mDrho[i] = k.mass * (lanes::sum(v.drho) + lanes::sum(vw.drho)) -
-                   diffusionScale * (lanes::sum(v.diffusion) + lanes::sum(vw.diffusion));
-        mAx[i] = k.mass * (lanes::sum(v.ax) + lanes::sum(vw.ax));
-        mAy[i] = k.mass * (lanes::sum(v.ay) + lanes::sum(vw.ay));
-        mAz[i] = k.mass * (lanes::sum(v.az) + lanes::sum(vw.az));
-        mDe[i] = k.mass * (0.5 * lanes::sum(v.de) + lanes::sum(vw.de));
+        mDrho[i] = mg * pairlanes::sum(v.drho) + m * lanes::sum(vw.drho) -
+                   diffusionScale * mKernel.gradScale * pairlanes::sum(v.diffusion);
+        mAx[i] = -mg * lanes::sum(v.fx) + m * lanes::sum(vw.ax);
+        mAy[i] = -mg * lanes::sum(v.fy) + m * lanes::sum(vw.ay);
+        mAz[i] = -mg * lanes::sum(v.fz) + m * lanes::sum(vw.az);
+        mDe[i] = 0.5 * mg * pairlanes::sum(v.de) + m * lanes::sum(vw.de);
     }
 
     pairs += wallPairs;

@@ -22,6 +22,14 @@
 // The pair forces are antisymmetric, so the water's momentum changes only by external forces, to
 // round-off.
 //
+// Precision: the water's own pairs are evaluated in single precision, twice the lanes of a double
+// register (sph/PairLanes.h), from float copies of the inputs (positions less the first
+// particle's, density less rho0). Each term then carries a few float epsilons of its size
+// (the rates to some 6 epsilons of the sum of their terms' magnitudes, tested against a direct
+// double evaluation). A pair's force term is the same float computation from both sides, exactly
+// negated, and the terms are summed in double, so the momentum keeps to double round-off. The
+// water-wall pairs and the walls' own sums stay in double.
+//
 // Density does not fall below 0.9 rho0 (spray; the pressure sits at the cavitation floor from
 // rho0 (1 - 4e-5) on). A floor at the cavitation density itself would ratchet: density noise could
 // then only rise, and the film on a plate pushed 6 % harder than the jet's momentum.
@@ -221,9 +229,9 @@ class WcsphFluid {
     ParticleSet mParticles;
     CellList mCells;
     std::vector<double> mScratch;
-    /// Padded gather copies of what a neighbour brings: position, velocity, density, volume (for
-    /// the diffusion; zero on walls), p/rho^2 and sound speed, with lanes::kWidth spare entries so
-    /// that a lane never reads past the end.
+    /// Padded gather copies of what a wall neighbour brings: position, velocity, density, volume
+    /// (zero on walls), p/rho^2 and sound speed, with lanes::kWidth spare entries so that a lane
+    /// never reads past the end.
     struct Gathered {
         std::vector<double> x, y, z, vx, vy, vz, rho, vol, pr, c, invRho;
         void resize(size_t n);
@@ -243,7 +251,18 @@ class WcsphFluid {
             invRho[i] = 1.0 / density;
         }
     };
-    Gathered mFluidG, mWallG;
+    Gathered mWallG;
+    /// The water's gather for its own pairs, in single precision (PairLanes.h), with
+    /// pairlanes::kWidth spare zero entries: position less the first particle's, velocity, density
+    /// less rho0, volume, p/rho^2, sound speed and 1/rho.
+    struct GatheredF {
+        std::vector<float> x, y, z, vx, vy, vz, rho, vol, pr, c, invRho;
+        void resize(size_t n);
+    };
+    GatheredF mFluidF;
+    /// The water's positions and p/rho^2 in double, with lanes::kWidth spare entries: what the
+    /// walls' sums read.
+    std::vector<double> mFluidX, mFluidY, mFluidZ, mFluidPr;
     WallParticles mWall;
     // Wall culling: the active list, the positions of its particles, and when to redraw it.
     std::vector<uint32_t> mActive;

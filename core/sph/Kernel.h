@@ -88,6 +88,21 @@ struct Kernel {
             return gradScale * (q < 1.0 ? inner : outer);
         }
     }
+    /// F / gradScale from q, in the element type of T (float lanes too): the shape of the
+    /// gradient factor without its scale, which can be outside a float's range for small h.
+    template <KernelKind K, class T>
+    [[gnu::always_inline]] T gradientShapeAt(T q) const {
+        using S = lanes::ScalarOf<T>;
+        if constexpr (K == KernelKind::WendlandC2) {
+            const T t = lanes::vmax(T(S(1) - S(0.5) * q), T{});
+            return t * t * t;
+        } else {
+            const T t = lanes::vmax(T(S(2) - q), T{});
+            const T inner = S(2.25) * q - S(3);
+            const T outer = S(-0.75) * t * t / lanes::vmax(q, T(T{} + S(1)));
+            return q < S(1) ? inner : outer;
+        }
+    }
 };
 
 } // namespace jetpick::sph
