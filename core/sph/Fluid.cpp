@@ -81,14 +81,14 @@ using pairlanes::VecP;
 
 /// What water particle i brings to its water pairs, in single precision: its position from the
 /// water's float origin (the arrays' first particle), its velocity, its density less rho0, p/rho^2,
-/// sound speed and 1/rho.
+/// alpha c / 2 and 1 / (2 rho).
 struct SelfF {
-    float x, y, z, vx, vy, vz, rho, pr, c, invRho;
+    float x, y, z, vx, vy, vz, rho, pr, alphaC, halfInvRho;
 };
 
 /// The gathered water arrays in single precision (GatheredF).
 struct NeighboursF {
-    const float *x, *y, *z, *vx, *vy, *vz, *rho, *vol, *pr, *c, *invRho;
+    const float *x, *y, *z, *vx, *vy, *vz, *rho, *vol, *pr, *alphaC, *halfInvRho;
 };
 
 /// Particle i's water-pair sums. The pair forces' terms are summed in double (pairlanes::
@@ -100,13 +100,13 @@ struct SumsF {
 };
 
 struct ConstantsF {
-    float support2, invH, h, eta2, alpha, beta;
+    float support2, invH, h, eta2, beta;
 };
 
 /// Adds the water pairs (i, j..j + pairlanes::kWidth - 1); with Masked, lanes at or past `end` are
-/// left out. The same operations on the same float inputs from both sides of a pair give its
-/// force term exactly negated.
-template <KernelKind K, bool Masked>
+/// left out; without Quadratic, beta = 0 and its term is left out. The same operations on the same
+/// float inputs from both sides of a pair give its force term exactly negated.
+template <KernelKind K, bool Masked, bool Quadratic>
 [[gnu::always_inline]] inline void addWaterPairs(const SelfF& s, const NeighboursF& n, size_t j, size_t end,
                                                  const Kernel& kernel, const ConstantsF& k, SumsF& sum) {
     using T = VecP;
@@ -127,9 +127,11 @@ template <KernelKind K, bool Masked>
     sum.drho += vdotx * f;
     sum.diffusion += pairlanes::load(n.vol + j) * (pairlanes::load(n.rho + j) - s.rho) * f;
     const T mu = k.h * vdotx / (r2 + k.eta2);
-    // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with <1/rho> the mean of the pair's 1/rho.
-    const T viscous = (-k.alpha * 0.5f * (s.c + pairlanes::load(n.c + j)) * mu + k.beta * mu * mu) *
-                      (0.5f * (s.invRho + pairlanes::load(n.invRho + j)));
+    // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with cbar and <1/rho> the means of the pair's
+    // sound speeds and 1/rho (the halves are in the gathered arrays).
+    T viscous = -(s.alphaC + pairlanes::load(n.alphaC + j)) * mu;
+    if constexpr (Quadratic) viscous += k.beta * mu * mu;
+    viscous *= s.halfInvRho + pairlanes::load(n.halfInvRho + j);
     T coef = s.pr + pairlanes::load(n.pr + j);
     coef += vdotx < 0.0f ? viscous : T{};
     coef *= f;
@@ -140,7 +142,7 @@ template <KernelKind K, bool Masked>
 }
 
 /// Particle i's water sums over its nine neighbour ranges; returns the pairs evaluated.
-template <KernelKind K>
+template <KernelKind K, bool Quadratic>
 size_t sumWater(const SelfF& self, const CellList& cells, uint32_t cell, const NeighboursF& neighbours,
                 const Kernel& kernel, const ConstantsF& constants, SumsF& sums) {
     // Local copies: the sums stay in registers and the array pointers need no reload after each
@@ -154,8 +156,8 @@ size_t sumWater(const SelfF& self, const CellList& cells, uint32_t cell, const N
         const size_t first = range[0], last = range[1];
         size_t j = first;
         for (; j + pairlanes::kWidth <= last; j += pairlanes::kWidth)
-            addWaterPairs<K, false>(s, nb, j, last, kernel, k, v);
-        if (j < last) addWaterPairs<K, true>(s, nb, j, last, kernel, k, v);
+            addWaterPairs<K, false, Quadratic>(s, nb, j, last, kernel, k, v);
+        if (j < last) addWaterPairs<K, true, Quadratic>(s, nb, j, last, kernel, k, v);
         pairs += last - first;
     }
     sums = v;
@@ -170,7 +172,7 @@ struct Self {
 /// The gathered neighbour arrays in double (the walls'; the water's positions and p/rho^2 for the
 /// walls' sums).
 struct Neighbours {
-    const double *x, *y, *z, *vx, *vy, *vz, *rho, *vol, *pr, *c, *invRho;
+    const double *x, *y, *z, *vx, *vy, *vz, *pr;
 };
 
 /// Sums of particle i over its wall pairs.
@@ -285,7 +287,7 @@ WallSums wallSums(const Kernel& kernel, const CellList& cells, uint32_t cell, do
 
 void WcsphFluid::GatheredF::resize(size_t n) {
     // Every entry below n is written by the fetch; the spare lanes are zero.
-    for (std::vector<float>* g : {&x, &y, &z, &vx, &vy, &vz, &rho, &vol, &pr, &c, &invRho}) {
+    for (std::vector<float>* g : {&x, &y, &z, &vx, &vy, &vz, &rho, &vol, &pr, &alphaC, &halfInvRho}) {
         g->resize(n + size_t(pairlanes::kWidth));
         std::fill(g->begin() + std::ptrdiff_t(n), g->end(), 0.0f);
     }
@@ -293,7 +295,7 @@ void WcsphFluid::GatheredF::resize(size_t n) {
 
 void WcsphFluid::Gathered::resize(size_t n) {
     // Every entry below n is written by the fetch; the spare lanes are zero.
-    for (std::vector<double>* g : {&x, &y, &z, &vx, &vy, &vz, &rho, &vol, &pr, &c, &invRho}) {
+    for (std::vector<double>* g : {&x, &y, &z, &vx, &vy, &vz, &pr}) {
         g->resize(n + size_t(lanes::kWidth));
         std::fill(g->begin() + std::ptrdiff_t(n), g->end(), 0.0);
     }
@@ -305,12 +307,12 @@ void WcsphFluid::computeRates() {
     const WaterEos& eos = mParams.eos;
     const double h = mKernel.h;
     const Constants k{mKernel, 1.0 / h, 1e-12 * h * h};
-    const ConstantsF kf{float(mKernel.support2), float(1.0 / h),       float(h),
-                        float(0.01 * h * h),     float(mParams.alpha), float(mParams.beta)};
+    const ConstantsF kf{float(mKernel.support2), float(1.0 / h), float(h), float(0.01 * h * h),
+                        float(mParams.beta)};
     // Water-wall pairs are inviscid (sumWalls): the wall is free-slip (water's own viscosity is
     // negligible at these Reynolds numbers, and the artificial viscosity of a sliding pair has a
     // normal part that lifts the film off the wall).
-    const bool wendland = mKernel.kind == KernelKind::WendlandC2;
+    const bool wendland = mKernel.kind == KernelKind::WendlandC2, quadratic = mParams.beta != 0.0;
 
     // Sort the water by cell; sort the wall particles within reach into the same cells.
     mCells.build(p.x.data(), p.y.data(), p.z.data(), n, mKernel.support());
@@ -361,16 +363,16 @@ void WcsphFluid::computeRates() {
         g.rho[i] = float(rho - eos.rho0);
         g.vol[i] = float(mMass / rho);
         g.pr[i] = float(pr);
-        g.c[i] = float(c);
-        g.invRho[i] = float(1.0 / rho);
+        g.alphaC[i] = float(0.5 * mParams.alpha * c);
+        g.halfInvRho[i] = float(0.5 / rho);
         maxSound = std::max(maxSound, c);
     }
     mMaxSound = maxSound;
-    const NeighboursF fluidF{g.x.data(),  g.y.data(),  g.z.data(),     g.vx.data(),
-                             g.vy.data(), g.vz.data(), g.rho.data(),   g.vol.data(),
-                             g.pr.data(), g.c.data(),  g.invRho.data()};
-    const Neighbours fluidNb{mFluidX.data(), mFluidY.data(), mFluidZ.data(),  nullptr, nullptr, nullptr,
-                             nullptr,        nullptr,        mFluidPr.data(), nullptr, nullptr};
+    const NeighboursF fluidF{g.x.data(),  g.y.data(),      g.z.data(),         g.vx.data(),
+                             g.vy.data(), g.vz.data(),     g.rho.data(),       g.vol.data(),
+                             g.pr.data(), g.alphaC.data(), g.halfInvRho.data()};
+    const Neighbours fluidNb{mFluidX.data(), mFluidY.data(), mFluidZ.data(), nullptr,
+                             nullptr,        nullptr,        mFluidPr.data()};
 
     // Fetch the walls: the Shepard average of the water's pressure around each (Adami et al.),
     // and, in the same pass, the water's force on each: the same pair terms as the water's loop
@@ -392,10 +394,15 @@ void WcsphFluid::computeRates() {
         const bool wet = sums.w > 0.0; // any water within the support
         const double pw = wet ? std::max(sums.pw / sums.w, eos.cavitation) : 0.0;
         const double rho = wet ? eos.densityAt(pw) : eos.rho0;
-        // Volume 0: no density diffusion across a wall. The sound speed of a wall particle would
-        // enter only the artificial viscosity, which is off on water-wall pairs: the reference one.
-        wg.set(w, mWall.x[o], mWall.y[o], mWall.z[o], mWall.vx[o], mWall.vy[o], mWall.vz[o], rho, 0.0, pw,
-               eos.c);
+        // The inviscid wall pairs read the wall's position, velocity and p/rho^2 (no density
+        // diffusion across a wall, no artificial viscosity).
+        wg.x[w] = mWall.x[o];
+        wg.y[w] = mWall.y[o];
+        wg.z[w] = mWall.z[o];
+        wg.vx[w] = mWall.vx[o];
+        wg.vy[w] = mWall.vy[o];
+        wg.vz[w] = mWall.vz[o];
+        wg.pr[w] = pw / (rho * rho);
         if (!wet) continue; // no water within reach: no force
         wallPairs += sums.pairs;
         const double pwall = wg.pr[w];
@@ -404,9 +411,8 @@ void WcsphFluid::computeRates() {
         mWallFz[o] = -mass2 * (pwall * sums.fx[2] + sums.pfx[2]);
         mWallP[o] = pw;
     }
-    const Neighbours wallNb{wg.x.data(),  wg.y.data(),  wg.z.data(),     wg.vx.data(),
-                            wg.vy.data(), wg.vz.data(), wg.rho.data(),   wg.vol.data(),
-                            wg.pr.data(), wg.c.data(),  wg.invRho.data()};
+    const Neighbours wallNb{wg.x.data(),  wg.y.data(),  wg.z.data(), wg.vx.data(),
+                            wg.vy.data(), wg.vz.data(), wg.pr.data()};
 
     for (std::vector<double>* r : {&mAx, &mAy, &mAz, &mDrho, &mDe}) r->resize(n); // each written below
 
@@ -416,13 +422,19 @@ void WcsphFluid::computeRates() {
     size_t pairs = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
     for (size_t i = 0; i < n; ++i) {
-        const SelfF sf{g.x[i],  g.y[i],   g.z[i],  g.vx[i], g.vy[i],
-                       g.vz[i], g.rho[i], g.pr[i], g.c[i],  g.invRho[i]};
+        const SelfF sf{g.x[i],  g.y[i],   g.z[i],  g.vx[i],     g.vy[i],
+                       g.vz[i], g.rho[i], g.pr[i], g.alphaC[i], g.halfInvRho[i]};
         SumsF v;
         Sums vw;
         const uint32_t cell = fluidCell[i];
-        pairs += wendland ? sumWater<KernelKind::WendlandC2>(sf, mCells, cell, fluidF, mKernel, kf, v)
-                          : sumWater<KernelKind::CubicSpline>(sf, mCells, cell, fluidF, mKernel, kf, v);
+        if (quadratic)
+            pairs += wendland
+                         ? sumWater<KernelKind::WendlandC2, true>(sf, mCells, cell, fluidF, mKernel, kf, v)
+                         : sumWater<KernelKind::CubicSpline, true>(sf, mCells, cell, fluidF, mKernel, kf, v);
+        else
+            pairs += wendland
+                         ? sumWater<KernelKind::WendlandC2, false>(sf, mCells, cell, fluidF, mKernel, kf, v)
+                         : sumWater<KernelKind::CubicSpline, false>(sf, mCells, cell, fluidF, mKernel, kf, v);
         if (nw > 0) {
             const Self s{p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], mFluidPr[i]};
             pairs += wendland ? sumWalls<KernelKind::WendlandC2>(s, mWallCells, cell, wallNb, k, vw)

@@ -229,34 +229,19 @@ class WcsphFluid {
     ParticleSet mParticles;
     CellList mCells;
     std::vector<double> mScratch;
-    /// Padded gather copies of what a wall neighbour brings: position, velocity, density, volume
-    /// (zero on walls), p/rho^2 and sound speed, with lanes::kWidth spare entries so that a lane
-    /// never reads past the end.
+    /// Padded gather copies of what a wall neighbour brings to the (inviscid) wall pairs:
+    /// position, velocity and p/rho^2, with lanes::kWidth spare entries so that a lane never reads
+    /// past the end.
     struct Gathered {
-        std::vector<double> x, y, z, vx, vy, vz, rho, vol, pr, c, invRho;
+        std::vector<double> x, y, z, vx, vy, vz, pr;
         void resize(size_t n);
-        /// Entry i from a state: position, velocity, density, volume, pressure and sound speed.
-        void set(size_t i, double px, double py, double pz, double ux, double uy, double uz, double density,
-                 double volume, double pressure, double soundSpeed) {
-            x[i] = px;
-            y[i] = py;
-            z[i] = pz;
-            vx[i] = ux;
-            vy[i] = uy;
-            vz[i] = uz;
-            rho[i] = density;
-            vol[i] = volume;
-            pr[i] = pressure / (density * density);
-            c[i] = soundSpeed;
-            invRho[i] = 1.0 / density;
-        }
     };
     Gathered mWallG;
     /// The water's gather for its own pairs, in single precision (PairLanes.h), with
     /// pairlanes::kWidth spare zero entries: position less the first particle's, velocity, density
-    /// less rho0, volume, p/rho^2, sound speed and 1/rho.
+    /// less rho0, volume, p/rho^2, alpha c / 2 and 1 / (2 rho) (the artificial viscosity's halves).
     struct GatheredF {
-        std::vector<float> x, y, z, vx, vy, vz, rho, vol, pr, c, invRho;
+        std::vector<float> x, y, z, vx, vy, vz, rho, vol, pr, alphaC, halfInvRho;
         void resize(size_t n);
     };
     GatheredF mFluidF;
