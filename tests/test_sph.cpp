@@ -208,6 +208,15 @@ struct DirectRates {
     std::vector<double> aMag, drhoMag, deMag;
 };
 
+/// What a float evaluation of F(r) can be off by, over a float epsilon: |F| plus its slope in
+/// log q (q = r/h rounds to a float; near the support's edge F ~ (1 - q/2)^3 has a relative slope
+/// that grows without bound, and there the error is the slope's, not F's).
+double gradientMagnitude(const Kernel& w, double r2) {
+    constexpr double d = 1e-6; // a relative step in r^2, 2d in q
+    return std::abs(w.gradientFactor(r2)) +
+           std::abs(w.gradientFactor(r2 * (1.0 + d)) - w.gradientFactor(r2 * (1.0 - d))) / d;
+}
+
 /// The equations of Fluid.h evaluated over all pairs, in plain scalar code.
 DirectRates directRates(const ParticleSet& p, const FluidParams& fp) {
     const Kernel w(fp.kernel, fp.smoothingRatio * fp.spacing);
@@ -244,9 +253,11 @@ DirectRates directRates(const ParticleSet& p, const FluidParams& fp) {
                 2.0 * fp.delta * h * fp.eos.c * (m / p.rho[j]) * (p.rho[j] - p.rho[i]) * (-f);
             r.drho[i] += m * vdotx * f + diffusion;
             r.de[i] += 0.5 * coef * vdotx;
-            r.aMag[i] += std::abs(coef) * std::sqrt(r2);
-            r.drhoMag[i] += std::abs(m * vdotx * f) + std::abs(diffusion);
-            r.deMag[i] += std::abs(0.5 * coef * vdotx);
+            // The terms with |F| and its slope for F (gradientMagnitude).
+            const double g = gradientMagnitude(w, r2), pij = std::abs(m * (pr[i] + pr[j] + pi));
+            r.aMag[i] += pij * g * std::sqrt(r2);
+            r.drhoMag[i] += (std::abs(m * vdotx) + std::abs(diffusion / f)) * g;
+            r.deMag[i] += 0.5 * pij * std::abs(vdotx) * g;
         }
     return r;
 }
@@ -272,10 +283,10 @@ std::vector<size_t> matchByPosition(const ParticleSet& sorted, const ParticleSet
 
 /// Checks the fluid's rates (its particles sorted by cell) against a direct answer for `start`
 /// (in the original order): each rate of each particle to kFloatTerms float epsilons of the sum of
-/// its terms' magnitudes. The float pairs' inputs are rounded too (positions to a float of their
-/// distance from the water's first particle, some ten spacings here), which with the twenty-odd
-/// operations of a term gave at most 6 float epsilons; a wrong term or a lost factor misses by
-/// the term itself.
+/// its terms' magnitudes, F counted with its slope (gradientMagnitude). The float pairs' inputs
+/// are rounded too (positions to a float of their distance from the water's first particle, some
+/// ten spacings here); with the twenty-odd operations of a term the worst seen is 1.4 epsilons (10
+/// for a wall's Shepard pressure, below); a wrong term or a lost factor misses by the term itself.
 void checkRatesAgainst(WcsphFluid& fluid, const ParticleSet& start, const DirectRates& direct) {
     constexpr double kFloatTerms = 32.0;
     const double eps = std::numeric_limits<float>::epsilon();
@@ -402,7 +413,9 @@ TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates
             pf[i] = fp.eos.pressure(start.rho[i], fp.eos.rho0 * start.energy[i]);
             Pf[i] = pf[i] / (start.rho[i] * start.rho[i]);
         }
-        std::vector<double> pw(nw, 0.0), Pw(nw, 0.0), fx(nw, 0.0), fy(nw, 0.0), fz(nw, 0.0);
+        // With the sums of the terms' magnitudes: the pairs are evaluated in single precision.
+        std::vector<double> pw(nw, 0.0), Pw(nw, 0.0), fx(nw, 0.0), fy(nw, 0.0), fz(nw, 0.0), pMag(nw, 0.0),
+            fMag(nw, 0.0);
         size_t wet = 0;
         for (size_t w = 0; w < nw; ++w) {
             double sumPW = 0, sumW = 0;
@@ -412,11 +425,13 @@ TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates
                 const double r2 = dx * dx + dy * dy + dz * dz;
                 if (r2 >= support2) continue;
                 sumPW += pf[i] * kern.value(r2);
+                pMag[w] += std::abs(pf[i]) * kern.value(r2);
                 sumW += kern.value(r2);
             }
             if (sumW == 0.0) continue;
             ++wet;
             pw[w] = std::max(sumPW / sumW, fp.eos.cavitation);
+            pMag[w] /= sumW;
             const double rho = fp.eos.densityAt(pw[w]);
             Pw[w] = pw[w] / (rho * rho);
             for (size_t i = 0; i < n; ++i) {
@@ -428,22 +443,34 @@ TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates
                 fx[w] -= coef * dx;
                 fy[w] -= coef * dy;
                 fz[w] -= coef * dz;
+                fMag[w] +=
+                    m * m * (std::abs(Pw[w]) + std::abs(Pf[i])) * gradientMagnitude(kern, r2) * std::sqrt(r2);
             }
         }
         REQUIRE(wet > 20);
         REQUIRE(wet < nw); // some walls dry: they must carry no force
-        double worstP = 0, scaleP = 0, worstF = 0, scaleF = 0;
+        // Each wall's pressure and force to 32 float epsilons of its terms' magnitudes (as the
+        // water's rates in checkRatesAgainst); a dry wall's exactly zero.
+        const double eps = std::numeric_limits<float>::epsilon();
+        double worstP = 0, worstF = 0, scaleF = 0;
         for (size_t w = 0; w < nw; ++w) {
-            worstP = std::max(worstP, std::abs(fluid.wallPressure()[w] - pw[w]));
-            scaleP = std::max(scaleP, std::abs(pw[w]));
-            worstF =
-                std::max({worstF, std::abs(fluid.wallForceX()[w] - fx[w]),
-                          std::abs(fluid.wallForceY()[w] - fy[w]), std::abs(fluid.wallForceZ()[w] - fz[w])});
+            const double errF =
+                std::max({std::abs(fluid.wallForceX()[w] - fx[w]), std::abs(fluid.wallForceY()[w] - fy[w]),
+                          std::abs(fluid.wallForceZ()[w] - fz[w])});
+            if (pMag[w] == 0.0) {
+                CHECK(fluid.wallPressure()[w] == 0.0);
+                CHECK(errF == 0.0);
+                continue;
+            }
+            worstP = std::max(worstP, std::abs(fluid.wallPressure()[w] - pw[w]) / (eps * pMag[w]));
+            worstF = std::max(worstF, errF / (eps * fMag[w]));
             scaleF = std::max({scaleF, std::abs(fx[w]), std::abs(fy[w]), std::abs(fz[w])});
         }
         CHECK(scaleF > 0);
-        CHECK(worstP < 1e-11 * scaleP);
-        CHECK(worstF < 1e-11 * scaleF);
+        CHECK(worstP < 32.0);
+        CHECK(worstF < 32.0);
+        UNSCOPED_INFO("walls' worst errors in float epsilons of the terms: p " << worstP << ", force "
+                                                                               << worstF);
 
         // The water's rates: its own pairs (directRates) plus the inviscid wall pairs.
         DirectRates direct = directRates(start, fp);
@@ -462,9 +489,10 @@ TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates
                 direct.az[i] -= coef * dz;
                 direct.drho[i] += m * vdotx * f;
                 direct.de[i] += coef * vdotx;
-                direct.aMag[i] += std::abs(coef) * std::sqrt(r2);
-                direct.drhoMag[i] += std::abs(m * vdotx * f);
-                direct.deMag[i] += std::abs(coef * vdotx);
+                const double g = gradientMagnitude(kern, r2), pij = m * (std::abs(Pf[i]) + std::abs(Pw[w]));
+                direct.aMag[i] += pij * g * std::sqrt(r2);
+                direct.drhoMag[i] += std::abs(m * vdotx) * g;
+                direct.deMag[i] += pij * std::abs(vdotx) * g;
             }
         checkRatesAgainst(fluid, start, direct);
     }

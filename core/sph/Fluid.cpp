@@ -97,18 +97,25 @@ struct NeighboursF {
 struct SumsF {
     VecP drho{}, diffusion{}, de{};
     VecD fx{}, fy{}, fz{}; ///< sum_j coef_ij x_ij, the negated accelerations over m gradScale
+    /// The wall pairs' density and energy rates, summed in double as well: the wall particles in
+    /// reach, and with them the lanes their terms fall into, change with the walls' culling, and
+    /// in double that changes the result by the double sums' round-off only.
+    VecD drhoWide{}, deWide{};
 };
 
 struct ConstantsF {
     float support2, invH, h, eta2, beta;
 };
 
-/// Adds the water pairs (i, j..j + pairlanes::kWidth - 1); with Masked, lanes at or past `end` are
-/// left out; without Quadratic, beta = 0 and its term is left out. The same operations on the same
-/// float inputs from both sides of a pair give its force term exactly negated.
-template <KernelKind K, bool Masked, bool Quadratic>
-[[gnu::always_inline]] inline void addWaterPairs(const SelfF& s, const NeighboursF& n, size_t j, size_t end,
-                                                 const Kernel& kernel, const ConstantsF& k, SumsF& sum) {
+/// Adds the pairs (i, j..j + pairlanes::kWidth - 1); with Masked, lanes at or past `end` are left
+/// out. Without Viscous the pairs carry no artificial viscosity and no density diffusion: the
+/// walls' pairs (a wall particle has no volume; n.rho, n.vol, n.alphaC and n.halfInvRho are not
+/// read). Without Quadratic, beta = 0 and its term is left out. The same operations on the same
+/// float inputs from both sides of a pair give its force term exactly negated (wallForceSums is
+/// the other side of the wall pairs).
+template <KernelKind K, bool Masked, bool Viscous, bool Quadratic>
+[[gnu::always_inline]] inline void addPairs(const SelfF& s, const NeighboursF& n, size_t j, size_t end,
+                                            const Kernel& kernel, const ConstantsF& k, SumsF& sum) {
     using T = VecP;
     const T dx = s.x - pairlanes::load(n.x + j), dy = s.y - pairlanes::load(n.y + j),
             dz = s.z - pairlanes::load(n.z + j);
@@ -124,26 +131,35 @@ template <KernelKind K, bool Masked, bool Quadratic>
     const T dvx = s.vx - pairlanes::load(n.vx + j), dvy = s.vy - pairlanes::load(n.vy + j),
             dvz = s.vz - pairlanes::load(n.vz + j);
     const T vdotx = dvx * dx + dvy * dy + dvz * dz;
-    sum.drho += vdotx * f;
-    sum.diffusion += pairlanes::load(n.vol + j) * (pairlanes::load(n.rho + j) - s.rho) * f;
-    const T mu = k.h * vdotx / (r2 + k.eta2);
-    // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with cbar and <1/rho> the means of the pair's
-    // sound speeds and 1/rho (the halves are in the gathered arrays).
-    T viscous = -(s.alphaC + pairlanes::load(n.alphaC + j)) * mu;
-    if constexpr (Quadratic) viscous += k.beta * mu * mu;
-    viscous *= s.halfInvRho + pairlanes::load(n.halfInvRho + j);
+    if constexpr (Viscous)
+        sum.drho += vdotx * f;
+    else
+        pairlanes::addWidened(sum.drhoWide, T(vdotx * f));
     T coef = s.pr + pairlanes::load(n.pr + j);
-    coef += vdotx < 0.0f ? viscous : T{};
+    if constexpr (Viscous) {
+        sum.diffusion += pairlanes::load(n.vol + j) * (pairlanes::load(n.rho + j) - s.rho) * f;
+        const T mu = k.h * vdotx / (r2 + k.eta2);
+        // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with cbar and <1/rho> the means of the pair's
+        // sound speeds and 1/rho (the halves are in the gathered arrays).
+        T viscous = -(s.alphaC + pairlanes::load(n.alphaC + j)) * mu;
+        if constexpr (Quadratic) viscous += k.beta * mu * mu;
+        viscous *= s.halfInvRho + pairlanes::load(n.halfInvRho + j);
+        coef += vdotx < 0.0f ? viscous : T{};
+    }
     coef *= f;
     pairlanes::addWidened(sum.fx, T(coef * dx));
     pairlanes::addWidened(sum.fy, T(coef * dy));
     pairlanes::addWidened(sum.fz, T(coef * dz));
-    sum.de += coef * vdotx;
+    if constexpr (Viscous)
+        sum.de += coef * vdotx;
+    else
+        pairlanes::addWidened(sum.deWide, T(coef * vdotx));
 }
 
-/// Particle i's water sums over its nine neighbour ranges; returns the pairs evaluated.
-template <KernelKind K, bool Quadratic>
-size_t sumWater(const SelfF& self, const CellList& cells, uint32_t cell, const NeighboursF& neighbours,
+/// Particle i's sums over the particles of `cells` in its nine neighbour ranges; returns the pairs
+/// evaluated.
+template <KernelKind K, bool Viscous, bool Quadratic>
+size_t sumPairs(const SelfF& self, const CellList& cells, uint32_t cell, const NeighboursF& neighbours,
                 const Kernel& kernel, const ConstantsF& constants, SumsF& sums) {
     // Local copies: the sums stay in registers and the array pointers need no reload after each
     // update (through references the compiler must assume they alias).
@@ -156,148 +172,72 @@ size_t sumWater(const SelfF& self, const CellList& cells, uint32_t cell, const N
         const size_t first = range[0], last = range[1];
         size_t j = first;
         for (; j + pairlanes::kWidth <= last; j += pairlanes::kWidth)
-            addWaterPairs<K, false, Quadratic>(s, nb, j, last, kernel, k, v);
-        if (j < last) addWaterPairs<K, true, Quadratic>(s, nb, j, last, kernel, k, v);
+            addPairs<K, false, Viscous, Quadratic>(s, nb, j, last, kernel, k, v);
+        if (j < last) addPairs<K, true, Viscous, Quadratic>(s, nb, j, last, kernel, k, v);
         pairs += last - first;
     }
     sums = v;
     return pairs;
 }
 
-/// What water particle i brings to its wall pairs, in double.
-struct Self {
-    double x, y, z, vx, vy, vz, pr;
-};
-
-/// The gathered neighbour arrays in double (the walls'; the water's positions and p/rho^2 for the
-/// walls' sums).
-struct Neighbours {
-    const double *x, *y, *z, *vx, *vy, *vz, *pr;
-};
-
-/// Sums of particle i over its wall pairs.
-struct Sums {
-    VecD drho{}, ax{}, ay{}, az{}, de{};
-};
-
-struct Constants {
-    Kernel kernel;
-    double invH, tiny;
-};
-
-/// Adds the wall pairs (i, j..j + kWidth - 1); with Masked, lanes at or past `end` are left out.
-/// Inviscid: no artificial viscosity and no density diffusion (a wall particle has no volume).
-template <KernelKind K, bool Masked>
-[[gnu::always_inline]] inline void addWallPairs(const Self& s, const Neighbours& n, size_t j, size_t end,
-                                                const Constants& k, Sums& sum) {
-    using T = VecD;
-    const T xj = lanes::load<T>(n.x + j), yj = lanes::load<T>(n.y + j), zj = lanes::load<T>(n.z + j);
-    const T dx = s.x - xj, dy = s.y - yj, dz = s.z - zj;
-    const T r2 = dx * dx + dy * dy + dz * dz;
-    if (!lanes::anyLess(r2, k.kernel.support2)) return;
-    T f = k.kernel.gradientFactorAt<K>(T(lanes::sqrtOf(r2, k.tiny) * k.invH));
-    if constexpr (Masked) {
-        f = lanes::firstLanes(f, int(end - j));
-    } else {
-        (void)end;
-    }
-    const T dvx = s.vx - lanes::load<T>(n.vx + j), dvy = s.vy - lanes::load<T>(n.vy + j),
-            dvz = s.vz - lanes::load<T>(n.vz + j);
-    const T vdotx = dvx * dx + dvy * dy + dvz * dz;
-    sum.drho += vdotx * f;
-    T coef = s.pr + lanes::load<T>(n.pr + j);
-    coef *= f;
-    sum.ax -= coef * dx;
-    sum.ay -= coef * dy;
-    sum.az -= coef * dz;
-    sum.de += coef * vdotx;
-}
-
-/// Particle i's sums over the wall particles in its nine neighbour ranges; returns the pairs
-/// evaluated.
+/// The Shepard sums of the water's pressure around a wall particle at (x, y, z) (float, from the
+/// water's origin): sum_f p_f W and sum_f W, with W / norm for W (the norm cancels in the ratio).
 template <KernelKind K>
-size_t sumWalls(const Self& self, const CellList& cells, uint32_t cell, const Neighbours& neighbours,
-                const Constants& constants, Sums& sums) {
-    const Self s = self;
-    const Neighbours nb = neighbours;
-    const Constants k = constants;
-    Sums v = sums;
-    size_t pairs = 0;
-    for (const auto& range : cells.neighbourRanges(cell)) {
-        const size_t first = range[0], last = range[1];
-        size_t j = first;
-        for (; j + lanes::kWidth <= last; j += lanes::kWidth) addWallPairs<K, false>(s, nb, j, last, k, v);
-        if (j < last) addWallPairs<K, true>(s, nb, j, last, k, v);
-        pairs += last - first;
-    }
-    sums = v;
-    return pairs;
-}
-
-/// What the water around a wall particle gives it, in one pass over its neighbours: the Shepard
-/// sums of the pressure, sum_f p_f W and sum_f W, and the two parts of the pair forces' sum,
-/// sum_f F x and sum_f P_f F x (x the wall's position less the water's, F the kernel's gradient
-/// factor, P = p / rho^2). The wall's own P is known only after the Shepard average; the force
-/// of a pair is (P_w + P_f) F x, so the sum is P_w times the first part plus the second.
-struct WallSums {
-    double pw = 0, w = 0;
-    std::array<double, 3> fx{}, pfx{};
-    size_t pairs = 0; ///< candidates looked at
-};
-
-template <KernelKind K>
-WallSums wallSums(const Kernel& kernel, const CellList& cells, uint32_t cell, double x, double y, double z,
-                  const Neighbours& n, const double* pressure) {
-    VecD pw{}, w{}, ax{}, ay{}, az{}, bx{}, by{}, bz{};
-    const double invH = 1.0 / kernel.h, tiny = 1e-12 * kernel.h * kernel.h;
-    size_t pairs = 0;
+std::array<double, 2> shepardSums(const Kernel& kernel, const CellList& cells, uint32_t cell, float x,
+                                  float y, float z, const NeighboursF& n, const float* pressure,
+                                  const ConstantsF& k) {
+    VecP pw{}, w{};
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t last = range[1];
-        pairs += last - range[0];
-        for (size_t j = range[0]; j < last; j += lanes::kWidth) {
-            const VecD dx = x - lanes::load<VecD>(n.x + j), dy = y - lanes::load<VecD>(n.y + j),
-                       dz = z - lanes::load<VecD>(n.z + j);
-            const VecD r2 = dx * dx + dy * dy + dz * dz;
-            if (!lanes::anyLess(r2, kernel.support2)) continue;
-            const VecD q = lanes::sqrtOf(r2, tiny) * invH;
-            const int valid = int(std::min<size_t>(last - j, lanes::kWidth));
-            const VecD value = lanes::firstLanes(kernel.valueAt<K>(q), valid);
-            const VecD f = lanes::firstLanes(kernel.gradientFactorAt<K>(q), valid);
-            pw += lanes::load<VecD>(pressure + j) * value;
+        for (size_t j = range[0]; j < last; j += pairlanes::kWidth) {
+            const VecP dx = x - pairlanes::load(n.x + j), dy = y - pairlanes::load(n.y + j),
+                       dz = z - pairlanes::load(n.z + j);
+            const VecP r2 = dx * dx + dy * dy + dz * dz;
+            if (!pairlanes::anyLess(r2, k.support2)) continue;
+            const VecP value =
+                pairlanes::firstLanes(kernel.valueShapeAt<K>(VecP(pairlanes::vsqrt(r2) * k.invH)),
+                                      int(std::min<size_t>(last - j, pairlanes::kWidth)));
+            pw += pairlanes::load(pressure + j) * value;
             w += value;
-            const VecD pf = lanes::load<VecD>(n.pr + j) * f;
-            ax += f * dx;
-            ay += f * dy;
-            az += f * dz;
-            bx += pf * dx;
-            by += pf * dy;
-            bz += pf * dz;
         }
     }
-    WallSums out;
-    out.pw = lanes::sum(pw);
-    out.w = lanes::sum(w);
-    out.fx = {lanes::sum(ax), lanes::sum(ay), lanes::sum(az)};
-    out.pfx = {lanes::sum(bx), lanes::sum(by), lanes::sum(bz)};
-    out.pairs = pairs;
-    return out;
+    return {pairlanes::sum(pw), pairlanes::sum(w)};
+}
+
+/// The wall particle's side of its pairs with the water: sum_f (P_w + P_f) F' x_wf, x_wf the
+/// wall's position less the water's, F' the kernel's gradient shape, P = p / rho^2; the same float
+/// terms as the water's addPairs, negated, summed in double.
+template <KernelKind K>
+std::array<double, 3> wallForceSums(const Kernel& kernel, const CellList& cells, uint32_t cell, float x,
+                                    float y, float z, float prWall, const NeighboursF& n,
+                                    const ConstantsF& k) {
+    VecD fx{}, fy{}, fz{};
+    for (const auto& range : cells.neighbourRanges(cell)) {
+        const size_t last = range[1];
+        for (size_t j = range[0]; j < last; j += pairlanes::kWidth) {
+            const VecP dx = x - pairlanes::load(n.x + j), dy = y - pairlanes::load(n.y + j),
+                       dz = z - pairlanes::load(n.z + j);
+            const VecP r2 = dx * dx + dy * dy + dz * dz;
+            if (!pairlanes::anyLess(r2, k.support2)) continue;
+            const VecP f =
+                pairlanes::firstLanes(kernel.gradientShapeAt<K>(VecP(pairlanes::vsqrt(r2) * k.invH)),
+                                      int(std::min<size_t>(last - j, pairlanes::kWidth)));
+            const VecP coef = (prWall + pairlanes::load(n.pr + j)) * f;
+            pairlanes::addWidened(fx, VecP(coef * dx));
+            pairlanes::addWidened(fy, VecP(coef * dy));
+            pairlanes::addWidened(fz, VecP(coef * dz));
+        }
+    }
+    return {lanes::sum(fx), lanes::sum(fy), lanes::sum(fz)};
 }
 
 } // namespace
 
 void WcsphFluid::GatheredF::resize(size_t n) {
     // Every entry below n is written by the fetch; the spare lanes are zero.
-    for (std::vector<float>* g : {&x, &y, &z, &vx, &vy, &vz, &rho, &vol, &pr, &alphaC, &halfInvRho}) {
+    for (std::vector<float>* g : {&x, &y, &z, &vx, &vy, &vz, &rho, &vol, &pr, &alphaC, &halfInvRho, &p}) {
         g->resize(n + size_t(pairlanes::kWidth));
         std::fill(g->begin() + std::ptrdiff_t(n), g->end(), 0.0f);
-    }
-}
-
-void WcsphFluid::Gathered::resize(size_t n) {
-    // Every entry below n is written by the fetch; the spare lanes are zero.
-    for (std::vector<double>* g : {&x, &y, &z, &vx, &vy, &vz, &pr}) {
-        g->resize(n + size_t(lanes::kWidth));
-        std::fill(g->begin() + std::ptrdiff_t(n), g->end(), 0.0);
     }
 }
 
@@ -306,12 +246,11 @@ void WcsphFluid::computeRates() {
     const size_t n = p.size();
     const WaterEos& eos = mParams.eos;
     const double h = mKernel.h;
-    const Constants k{mKernel, 1.0 / h, 1e-12 * h * h};
-    const ConstantsF kf{float(mKernel.support2), float(1.0 / h), float(h), float(0.01 * h * h),
-                        float(mParams.beta)};
-    // Water-wall pairs are inviscid (sumWalls): the wall is free-slip (water's own viscosity is
-    // negligible at these Reynolds numbers, and the artificial viscosity of a sliding pair has a
-    // normal part that lifts the film off the wall).
+    const ConstantsF k{float(mKernel.support2), float(1.0 / h), float(h), float(0.01 * h * h),
+                       float(mParams.beta)};
+    // Water-wall pairs are inviscid (sumPairs<K, false>): the wall is free-slip (water's own
+    // viscosity is negligible at these Reynolds numbers, and the artificial viscosity of a
+    // sliding pair has a normal part that lifts the film off the wall).
     const bool wendland = mKernel.kind == KernelKind::WendlandC2, quadratic = mParams.beta != 0.0;
 
     // Sort the water by cell; sort the wall particles within reach into the same cells.
@@ -332,13 +271,10 @@ void WcsphFluid::computeRates() {
     const std::vector<uint32_t>& wallCell = mWallCells.sortedCell();
     const size_t nw = mWallCells.order().size();
 
-    // Fetch the water: EOS, the single-precision arrays of its own pairs (positions from the
-    // first particle's, so that a float keeps 1e-7 of the cloud's size, not of the coordinates),
-    // and the double positions and p/rho^2 of the walls' sums.
+    // Fetch the water: EOS and the single-precision arrays of the pairs, positions from the first
+    // particle's (so that a float keeps 1e-7 of the cloud's size, not of the coordinates).
     GatheredF& g = mFluidF;
     g.resize(n);
-    for (std::vector<double>* r : {&mFluidX, &mFluidY, &mFluidZ, &mFluidPr, &mPressurePadded})
-        r->assign(n + size_t(lanes::kWidth), 0.0);
     mPressure.resize(n);
     const std::array<double, 3> origin =
         n > 0 ? std::array<double, 3>{p.x[0], p.y[0], p.z[0]} : std::array<double, 3>{};
@@ -348,12 +284,7 @@ void WcsphFluid::computeRates() {
         const double rho = p.rho[i], energyPerVolume = eos.rho0 * p.energy[i];
         double pressure, c;
         eos.state(rho, energyPerVolume, pressure, c);
-        mPressure[i] = mPressurePadded[i] = pressure;
-        const double pr = pressure / (rho * rho);
-        mFluidX[i] = p.x[i];
-        mFluidY[i] = p.y[i];
-        mFluidZ[i] = p.z[i];
-        mFluidPr[i] = pr;
+        mPressure[i] = pressure;
         g.x[i] = float(p.x[i] - origin[0]);
         g.y[i] = float(p.y[i] - origin[1]);
         g.z[i] = float(p.z[i] - origin[2]);
@@ -362,92 +293,101 @@ void WcsphFluid::computeRates() {
         g.vz[i] = float(p.vz[i]);
         g.rho[i] = float(rho - eos.rho0);
         g.vol[i] = float(mMass / rho);
-        g.pr[i] = float(pr);
+        g.pr[i] = float(pressure / (rho * rho));
         g.alphaC[i] = float(0.5 * mParams.alpha * c);
         g.halfInvRho[i] = float(0.5 / rho);
+        g.p[i] = float(pressure);
         maxSound = std::max(maxSound, c);
     }
     mMaxSound = maxSound;
-    const NeighboursF fluidF{g.x.data(),  g.y.data(),      g.z.data(),         g.vx.data(),
-                             g.vy.data(), g.vz.data(),     g.rho.data(),       g.vol.data(),
-                             g.pr.data(), g.alphaC.data(), g.halfInvRho.data()};
-    const Neighbours fluidNb{mFluidX.data(), mFluidY.data(), mFluidZ.data(), nullptr,
-                             nullptr,        nullptr,        mFluidPr.data()};
+    const NeighboursF fluid{g.x.data(),  g.y.data(),      g.z.data(),         g.vx.data(),
+                            g.vy.data(), g.vz.data(),     g.rho.data(),       g.vol.data(),
+                            g.pr.data(), g.alphaC.data(), g.halfInvRho.data()};
 
     // Fetch the walls: the Shepard average of the water's pressure around each (Adami et al.),
-    // and, in the same pass, the water's force on each: the same pair terms as the water's loop
-    // below from the wall's side, so that the force on the wall is the opposite of the force on the
-    // water, pair by pair (to round-off: the wall's sum is factored, see WallSums).
-    Gathered& wg = mWallG;
+    // then the water's force on each: the same float pair terms as the water's loop below from
+    // the wall's side, so that the force on the wall is the opposite of the force on the water,
+    // pair by pair, to the double sums' round-off.
+    GatheredF& wg = mWallF;
     wg.resize(nw);
+    mWallPosition.resize(3 * nw);
     for (std::vector<double>* r : {&mWallFx, &mWallFy, &mWallFz, &mWallP}) r->assign(mWall.size(), 0.0);
-    const double mass2 = mMass * mMass;
+    const double mass2 = mMass * mMass * mKernel.gradScale;
     size_t wallPairs = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : wallPairs)
     for (size_t w = 0; w < nw; ++w) {
         const size_t o = mActive[mWallCells.order()[w]];
-        const WallSums sums =
-            wendland ? wallSums<KernelKind::WendlandC2>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o],
-                                                        mWall.z[o], fluidNb, mPressurePadded.data())
-                     : wallSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], mWall.x[o], mWall.y[o],
-                                                         mWall.z[o], fluidNb, mPressurePadded.data());
-        const bool wet = sums.w > 0.0; // any water within the support
-        const double pw = wet ? std::max(sums.pw / sums.w, eos.cavitation) : 0.0;
+        mWallPosition[3 * w] = mWall.x[o];
+        mWallPosition[3 * w + 1] = mWall.y[o];
+        mWallPosition[3 * w + 2] = mWall.z[o];
+        const float x = float(mWall.x[o] - origin[0]), y = float(mWall.y[o] - origin[1]),
+                    z = float(mWall.z[o] - origin[2]);
+        const std::array<double, 2> shepard =
+            wendland ? shepardSums<KernelKind::WendlandC2>(mKernel, mCells, wallCell[w], x, y, z, fluid,
+                                                           g.p.data(), k)
+                     : shepardSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], x, y, z, fluid,
+                                                            g.p.data(), k);
+        const bool wet = shepard[1] > 0.0; // any water within the support
+        const double pw = wet ? std::max(shepard[0] / shepard[1], eos.cavitation) : 0.0;
         const double rho = wet ? eos.densityAt(pw) : eos.rho0;
         // The inviscid wall pairs read the wall's position, velocity and p/rho^2 (no density
         // diffusion across a wall, no artificial viscosity).
-        wg.x[w] = mWall.x[o];
-        wg.y[w] = mWall.y[o];
-        wg.z[w] = mWall.z[o];
-        wg.vx[w] = mWall.vx[o];
-        wg.vy[w] = mWall.vy[o];
-        wg.vz[w] = mWall.vz[o];
-        wg.pr[w] = pw / (rho * rho);
+        wg.x[w] = x;
+        wg.y[w] = y;
+        wg.z[w] = z;
+        wg.vx[w] = float(mWall.vx[o]);
+        wg.vy[w] = float(mWall.vy[o]);
+        wg.vz[w] = float(mWall.vz[o]);
+        wg.pr[w] = float(pw / (rho * rho));
         if (!wet) continue; // no water within reach: no force
-        wallPairs += sums.pairs;
-        const double pwall = wg.pr[w];
-        mWallFx[o] = -mass2 * (pwall * sums.fx[0] + sums.pfx[0]);
-        mWallFy[o] = -mass2 * (pwall * sums.fx[1] + sums.pfx[1]);
-        mWallFz[o] = -mass2 * (pwall * sums.fx[2] + sums.pfx[2]);
+        for (const auto& range : mCells.neighbourRanges(wallCell[w])) wallPairs += range[1] - range[0];
+        const std::array<double, 3> sums =
+            wendland ? wallForceSums<KernelKind::WendlandC2>(mKernel, mCells, wallCell[w], x, y, z, wg.pr[w],
+                                                             fluid, k)
+                     : wallForceSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], x, y, z, wg.pr[w],
+                                                              fluid, k);
+        mWallFx[o] = -mass2 * sums[0];
+        mWallFy[o] = -mass2 * sums[1];
+        mWallFz[o] = -mass2 * sums[2];
         mWallP[o] = pw;
     }
-    const Neighbours wallNb{wg.x.data(),  wg.y.data(),  wg.z.data(), wg.vx.data(),
-                            wg.vy.data(), wg.vz.data(), wg.pr.data()};
+    const NeighboursF walls{wg.x.data(), wg.y.data(), wg.z.data(),  wg.vx.data(), wg.vy.data(), wg.vz.data(),
+                            nullptr,     nullptr,     wg.pr.data(), nullptr,      nullptr};
 
     for (std::vector<double>* r : {&mAx, &mAy, &mAz, &mDrho, &mDe}) r->resize(n); // each written below
 
-    // Loop over the water: each particle sums its water pairs (in float lanes) and its wall pairs
-    // (in double lanes).
-    const double diffusionScale = 2.0 * mParams.delta * h * eos.c, m = mMass, mg = mMass * mKernel.gradScale;
+    // Loop over the water: each particle sums its water pairs and its wall pairs.
+    const double diffusionScale = 2.0 * mParams.delta * h * eos.c, mg = mMass * mKernel.gradScale;
     size_t pairs = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
     for (size_t i = 0; i < n; ++i) {
-        const SelfF sf{g.x[i],  g.y[i],   g.z[i],  g.vx[i],     g.vy[i],
-                       g.vz[i], g.rho[i], g.pr[i], g.alphaC[i], g.halfInvRho[i]};
-        SumsF v;
-        Sums vw;
+        const SelfF s{g.x[i],  g.y[i],   g.z[i],  g.vx[i],     g.vy[i],
+                      g.vz[i], g.rho[i], g.pr[i], g.alphaC[i], g.halfInvRho[i]};
+        SumsF v, vw; // the water pairs, the wall pairs
         const uint32_t cell = fluidCell[i];
         if (quadratic)
-            pairs += wendland
-                         ? sumWater<KernelKind::WendlandC2, true>(sf, mCells, cell, fluidF, mKernel, kf, v)
-                         : sumWater<KernelKind::CubicSpline, true>(sf, mCells, cell, fluidF, mKernel, kf, v);
+            pairs +=
+                wendland
+                    ? sumPairs<KernelKind::WendlandC2, true, true>(s, mCells, cell, fluid, mKernel, k, v)
+                    : sumPairs<KernelKind::CubicSpline, true, true>(s, mCells, cell, fluid, mKernel, k, v);
         else
-            pairs += wendland
-                         ? sumWater<KernelKind::WendlandC2, false>(sf, mCells, cell, fluidF, mKernel, kf, v)
-                         : sumWater<KernelKind::CubicSpline, false>(sf, mCells, cell, fluidF, mKernel, kf, v);
-        if (nw > 0) {
-            const Self s{p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], mFluidPr[i]};
-            pairs += wendland ? sumWalls<KernelKind::WendlandC2>(s, mWallCells, cell, wallNb, k, vw)
-                              : sumWalls<KernelKind::CubicSpline>(s, mWallCells, cell, wallNb, k, vw);
-        }
+            pairs +=
+                wendland
+                    ? sumPairs<KernelKind::WendlandC2, true, false>(s, mCells, cell, fluid, mKernel, k, v)
+                    : sumPairs<KernelKind::CubicSpline, true, false>(s, mCells, cell, fluid, mKernel, k, v);
+        if (nw > 0)
+            pairs += wendland ? sumPairs<KernelKind::WendlandC2, false, false>(s, mWallCells, cell, walls,
+                                                                               mKernel, k, vw)
+                              : sumPairs<KernelKind::CubicSpline, false, false>(s, mWallCells, cell, walls,
+                                                                                mKernel, k, vw);
         // Combine. The work of a water pair is shared by its two particles; that of a wall pair
         // goes to the water particle alone (the wall has no energy), see the header.
-        mDrho[i] = mg * pairlanes::sum(v.drho) + m * lanes::sum(vw.drho) -
+        mDrho[i] = mg * (pairlanes::sum(v.drho) + lanes::sum(vw.drhoWide)) -
                    diffusionScale * mKernel.gradScale * pairlanes::sum(v.diffusion);
-        mAx[i] = -mg * lanes::sum(v.fx) + m * lanes::sum(vw.ax);
-        mAy[i] = -mg * lanes::sum(v.fy) + m * lanes::sum(vw.ay);
-        mAz[i] = -mg * lanes::sum(v.fz) + m * lanes::sum(vw.az);
-        mDe[i] = 0.5 * mg * pairlanes::sum(v.de) + m * lanes::sum(vw.de);
+        mAx[i] = -mg * (lanes::sum(v.fx) + lanes::sum(vw.fx));
+        mAy[i] = -mg * (lanes::sum(v.fy) + lanes::sum(vw.fy));
+        mAz[i] = -mg * (lanes::sum(v.fz) + lanes::sum(vw.fz));
+        mDe[i] = mg * (0.5 * pairlanes::sum(v.de) + lanes::sum(vw.deWide));
     }
 
     pairs += wallPairs;
@@ -526,8 +466,8 @@ void WcsphFluid::advance(double dt) {
             size_t nearest = 0;
             for (const auto& range : mWallCells.neighbourRanges(cell[i]))
                 for (uint32_t f = range[0]; f < range[1]; ++f) {
-                    const double dx = mWallG.x[f] - p.x[i], dy = mWallG.y[f] - p.y[i],
-                                 dz = mWallG.z[f] - p.z[i];
+                    const double dx = mWallPosition[3 * f] - p.x[i], dy = mWallPosition[3 * f + 1] - p.y[i],
+                                 dz = mWallPosition[3 * f + 2] - p.z[i];
                     const double r2 = dx * dx + dy * dy + dz * dz;
                     if (r2 < best) {
                         best = r2;

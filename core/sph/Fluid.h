@@ -229,25 +229,16 @@ class WcsphFluid {
     ParticleSet mParticles;
     CellList mCells;
     std::vector<double> mScratch;
-    /// Padded gather copies of what a wall neighbour brings to the (inviscid) wall pairs:
-    /// position, velocity and p/rho^2, with lanes::kWidth spare entries so that a lane never reads
-    /// past the end.
-    struct Gathered {
-        std::vector<double> x, y, z, vx, vy, vz, pr;
-        void resize(size_t n);
-    };
-    Gathered mWallG;
-    /// The water's gather for its own pairs, in single precision (PairLanes.h), with
-    /// pairlanes::kWidth spare zero entries: position less the first particle's, velocity, density
-    /// less rho0, volume, p/rho^2, alpha c / 2 and 1 / (2 rho) (the artificial viscosity's halves).
+    /// The gathers of the pairs, in single precision (PairLanes.h), with pairlanes::kWidth spare
+    /// zero entries: position less the first water particle's, velocity, density less rho0,
+    /// volume, p/rho^2, alpha c / 2 and 1 / (2 rho) (the artificial viscosity's halves), pressure.
+    /// The walls' (in the wall cells' order) use only the position, velocity and p/rho^2.
     struct GatheredF {
-        std::vector<float> x, y, z, vx, vy, vz, rho, vol, pr, alphaC, halfInvRho;
+        std::vector<float> x, y, z, vx, vy, vz, rho, vol, pr, alphaC, halfInvRho, p;
         void resize(size_t n);
     };
-    GatheredF mFluidF;
-    /// The water's positions and p/rho^2 in double, with lanes::kWidth spare entries: what the
-    /// walls' sums read.
-    std::vector<double> mFluidX, mFluidY, mFluidZ, mFluidPr;
+    GatheredF mFluidF, mWallF;
+    std::vector<double> mWallPosition; ///< x, y, z of the walls in mWallF's order, for the stops
     WallParticles mWall;
     // Wall culling: the active list, the positions of its particles, and when to redraw it.
     std::vector<uint32_t> mActive;
@@ -258,7 +249,6 @@ class WcsphFluid {
     CellList mWallCells;
     std::vector<double> mWallFx, mWallFy, mWallFz, mWallP;
     std::vector<double> mPressure, mAx, mAy, mAz, mDrho, mDe;
-    std::vector<double> mPressurePadded; ///< mPressure with the gathered arrays' spare lanes
     double mMaxSound = 0;
     size_t mPairs = 0;
     SolidTest mSolid;

@@ -88,6 +88,21 @@ struct Kernel {
             return gradScale * (q < 1.0 ? inner : outer);
         }
     }
+    /// W / norm from q, in the element type of T (float lanes too).
+    template <KernelKind K, class T>
+    [[gnu::always_inline]] T valueShapeAt(T q) const {
+        using S = lanes::ScalarOf<T>;
+        if constexpr (K == KernelKind::WendlandC2) {
+            const T t = lanes::vmax(T(S(1) - S(0.5) * q), T{});
+            const T t2 = t * t;
+            return t2 * t2 * (S(2) * q + S(1));
+        } else {
+            const T inner = T{} + S(1) - S(1.5) * q * q + S(0.75) * q * q * q;
+            const T t = lanes::vmax(T(S(2) - q), T{});
+            const T outer = S(0.25) * t * t * t;
+            return q < S(1) ? inner : outer;
+        }
+    }
     /// F / gradScale from q, in the element type of T (float lanes too): the shape of the
     /// gradient factor without its scale, which can be outside a float's range for small h.
     template <KernelKind K, class T>
