@@ -22,13 +22,15 @@
 // The pair forces are antisymmetric, so the water's momentum changes only by external forces, to
 // round-off.
 //
-// Precision: the water's own pairs are evaluated in single precision, twice the lanes of a double
-// register (sph/PairLanes.h), from float copies of the inputs (positions less the first
-// particle's, density less rho0). Each term then carries a few float epsilons of its size
-// (the rates to some 6 epsilons of the sum of their terms' magnitudes, tested against a direct
-// double evaluation). A pair's force term is the same float computation from both sides, exactly
-// negated, and the terms are summed in double, so the momentum keeps to double round-off. The
-// water-wall pairs and the walls' own sums stay in double.
+// Precision: the pairs (water-water and water-wall, and the walls' sums) are evaluated in single
+// precision, twice the lanes of a double register (sph/PairLanes.h), from float copies of the
+// inputs (positions less the first water particle's, density less rho0). Each term then carries
+// a few float epsilons of its size (tested against a direct double evaluation: the rates and the
+// walls' forces to 1.4 epsilons of the sums of their terms' magnitudes, the kernel's slope
+// counted, a wall's Shepard pressure to 10). A pair's force term is the same float computation
+// from both sides, exactly negated, and the terms are summed in double, so the momentum keeps to
+// double round-off; the wall pairs' density and energy rates are summed in double too, so that
+// the walls' culling changes only round-off.
 //
 // Density does not fall below 0.9 rho0 (spray; the pressure sits at the cavitation floor from
 // rho0 (1 - 4e-5) on). A floor at the cavitation density itself would ratchet: density noise could
