@@ -180,13 +180,14 @@ size_t sumPairs(const SelfF& self, const CellList& cells, uint32_t cell, const N
     return pairs;
 }
 
-/// The Shepard sums of the water's pressure around a wall particle at (x, y, z) (float, from the
-/// water's origin): sum_f p_f W and sum_f W, with W / norm for W (the norm cancels in the ratio).
-template <KernelKind K>
-std::array<double, 2> shepardSums(const Kernel& kernel, const CellList& cells, uint32_t cell, float x,
-                                  float y, float z, const NeighboursF& n, const float* pressure,
-                                  const ConstantsF& k) {
-    VecP pw{}, w{};
+/// Calls visit(j, dx, dy, dz, q, valid) for each group of pairlanes::kWidth water particles in the
+/// nine neighbour ranges of `cell` with any lane inside the support of the point (x, y, z) (float,
+/// from the water's origin): x less the particles' positions, q = r/h, and the lanes of the range
+/// (1..kWidth; the others belong to the next range or the padding).
+template <class Visit>
+[[gnu::always_inline]] inline void forEachGroup(const CellList& cells, uint32_t cell, float x, float y,
+                                                float z, const NeighboursF& n, const ConstantsF& k,
+                                                Visit&& visit) {
     for (const auto& range : cells.neighbourRanges(cell)) {
         const size_t last = range[1];
         for (size_t j = range[0]; j < last; j += pairlanes::kWidth) {
@@ -194,13 +195,24 @@ std::array<double, 2> shepardSums(const Kernel& kernel, const CellList& cells, u
                        dz = z - pairlanes::load(n.z + j);
             const VecP r2 = dx * dx + dy * dy + dz * dz;
             if (!pairlanes::anyLess(r2, k.support2)) continue;
-            const VecP value =
-                pairlanes::firstLanes(kernel.valueShapeAt<K>(VecP(pairlanes::vsqrt(r2) * k.invH)),
-                                      int(std::min<size_t>(last - j, pairlanes::kWidth)));
-            pw += pairlanes::load(pressure + j) * value;
-            w += value;
+            visit(j, dx, dy, dz, VecP(pairlanes::vsqrt(r2) * k.invH),
+                  int(std::min<size_t>(last - j, pairlanes::kWidth)));
         }
     }
+}
+
+/// The Shepard sums of the water's pressure around a wall particle at (x, y, z): sum_f p_f W and
+/// sum_f W, with W / norm for W (the norm cancels in the ratio).
+template <KernelKind K>
+std::array<double, 2> shepardSums(const Kernel& kernel, const CellList& cells, uint32_t cell, float x,
+                                  float y, float z, const NeighboursF& n, const float* pressure,
+                                  const ConstantsF& k) {
+    VecP pw{}, w{};
+    forEachGroup(cells, cell, x, y, z, n, k, [&](size_t j, VecP, VecP, VecP, VecP q, int valid) {
+        const VecP value = pairlanes::firstLanes(kernel.valueShapeAt<K>(q), valid);
+        pw += pairlanes::load(pressure + j) * value;
+        w += value;
+    });
     return {pairlanes::sum(pw), pairlanes::sum(w)};
 }
 
@@ -212,22 +224,13 @@ std::array<double, 3> wallForceSums(const Kernel& kernel, const CellList& cells,
                                     float y, float z, float prWall, const NeighboursF& n,
                                     const ConstantsF& k) {
     VecD fx{}, fy{}, fz{};
-    for (const auto& range : cells.neighbourRanges(cell)) {
-        const size_t last = range[1];
-        for (size_t j = range[0]; j < last; j += pairlanes::kWidth) {
-            const VecP dx = x - pairlanes::load(n.x + j), dy = y - pairlanes::load(n.y + j),
-                       dz = z - pairlanes::load(n.z + j);
-            const VecP r2 = dx * dx + dy * dy + dz * dz;
-            if (!pairlanes::anyLess(r2, k.support2)) continue;
-            const VecP f =
-                pairlanes::firstLanes(kernel.gradientShapeAt<K>(VecP(pairlanes::vsqrt(r2) * k.invH)),
-                                      int(std::min<size_t>(last - j, pairlanes::kWidth)));
-            const VecP coef = (prWall + pairlanes::load(n.pr + j)) * f;
-            pairlanes::addWidened(fx, VecP(coef * dx));
-            pairlanes::addWidened(fy, VecP(coef * dy));
-            pairlanes::addWidened(fz, VecP(coef * dz));
-        }
-    }
+    forEachGroup(cells, cell, x, y, z, n, k, [&](size_t j, VecP dx, VecP dy, VecP dz, VecP q, int valid) {
+        const VecP f = pairlanes::firstLanes(kernel.gradientShapeAt<K>(q), valid);
+        const VecP coef = (prWall + pairlanes::load(n.pr + j)) * f;
+        pairlanes::addWidened(fx, VecP(coef * dx));
+        pairlanes::addWidened(fy, VecP(coef * dy));
+        pairlanes::addWidened(fz, VecP(coef * dz));
+    });
     return {lanes::sum(fx), lanes::sum(fy), lanes::sum(fz)};
 }
 
@@ -312,7 +315,7 @@ void WcsphFluid::computeRates() {
     wg.resize(nw);
     mWallPosition.resize(3 * nw);
     for (std::vector<double>* r : {&mWallFx, &mWallFy, &mWallFz, &mWallP}) r->assign(mWall.size(), 0.0);
-    const double mass2 = mMass * mMass * mKernel.gradScale;
+    const double forceScale = mMass * mMass * mKernel.gradScale; // m^2 gradScale: a pair sum to N
     size_t wallPairs = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : wallPairs)
     for (size_t w = 0; w < nw; ++w) {
@@ -346,9 +349,9 @@ void WcsphFluid::computeRates() {
                                                              fluid, k)
                      : wallForceSums<KernelKind::CubicSpline>(mKernel, mCells, wallCell[w], x, y, z, wg.pr[w],
                                                               fluid, k);
-        mWallFx[o] = -mass2 * sums[0];
-        mWallFy[o] = -mass2 * sums[1];
-        mWallFz[o] = -mass2 * sums[2];
+        mWallFx[o] = -forceScale * sums[0];
+        mWallFy[o] = -forceScale * sums[1];
+        mWallFz[o] = -forceScale * sums[2];
         mWallP[o] = pw;
     }
     const NeighboursF walls{wg.x.data(), wg.y.data(), wg.z.data(),  wg.vx.data(), wg.vy.data(), wg.vz.data(),

@@ -1,5 +1,5 @@
 #pragma once
-// Single-precision lanes for the water's pair loop (Fluid.cpp): twice as many lanes as the
+// Single-precision lanes for the water's pair loops (Fluid.cpp): twice as many lanes as the
 // double lanes of lanes::VecD in one register, eight with AVX2 and sixteen with AVX-512.
 //
 // Why single precision there: with AVX2 a register holds four doubles, and the pair loop's square
