@@ -153,6 +153,14 @@ double stressNorm(const Sym6& s) {
                      2.0 * (s.xy * s.xy + s.yz * s.yz + s.xz * s.xz));
 }
 
+/// Whether Rankine's return of `stress` is the one-plane case: only the largest principal stress
+/// is above the tension limit (the closed form of returnRankine).
+bool onePlaneCase(const RockMaterial& m, const Sym6& stress, double crack, double strength) {
+    double top, mid, low;
+    Eigen::Vector3d n;
+    return largestPrincipal(stress, top, mid, low, n) && mid <= tensileLimit(m, crack, strength);
+}
+
 } // namespace
 
 TEST_CASE("largestPrincipal agrees with an eigen-decomposition, and declines close pairs", "[material]") {
@@ -207,10 +215,7 @@ TEST_CASE("Rankine's one-plane closed form gives the general return's answer", "
         REQUIRE(ra == rb);
         if (!ra) continue;
         ++returned;
-        double top, mid, low;
-        Eigen::Vector3d n;
-        const double limit = tensileLimit(m, crack, strength);
-        (largestPrincipal(trial0, top, mid, low, n) && mid <= limit ? onePlane : general)++;
+        (onePlaneCase(m, trial0, crack, strength) ? onePlane : general)++;
         const double scale = stressNorm(trial0);
         CHECK(std::abs(a.xx - b.xx) < 1e-9 * scale);
         CHECK(std::abs(a.yy - b.yy) < 1e-9 * scale);
@@ -241,10 +246,7 @@ TEST_CASE("a Rankine return is final: returning its result again changes nothing
         const Sym6 trial0 =
             trial % 3 ? rotatedStress(rng, Eigen::Vector3d(-60e6 * u(rng), 8e6 * u(rng) - 4e6, 10e6 * u(rng)))
                       : randomStress(rng, 30e6);
-        double top, mid, low;
-        Eigen::Vector3d n;
-        const bool closedForm =
-            largestPrincipal(trial0, top, mid, low, n) && mid <= tensileLimit(m, crack, strength);
+        const bool closedForm = onePlaneCase(m, trial0, crack, strength);
         Sym6 s = trial0;
         double c = crack;
         if (!returnRankine(m, strength, s, c)) continue;
