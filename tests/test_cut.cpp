@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <omp.h>
 #include <set>
 
@@ -28,7 +29,9 @@ SceneDesc smallCut() {
 TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][contact]") {
     // A free elastic block (no supports, strengths out of reach) pushed by the pick moving into
     // it: the rock's momentum change equals the impulse of the force on the pick, reversed, to
-    // round-off, because the internal forces of every cell sum to zero.
+    // round-off, because the internal forces of every cell sum to zero. The round-off is that of
+    // the node sums of the hourglass forces, which are summed in float: a random walk of about
+    // eps_float |Q| dt per force term and step, whose spread is tracked below.
     RockMaterial mat =
         makeRockMaterial(2456, 29.57e9, 0.26, 1e12, 1e11, 1e9, 35, 5, 0.2, 0.01, 0.99, 0.2, 1e-3);
     RockDynamics dyn;
@@ -42,11 +45,14 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     Vec3 tip = {3e-3, 0.0, -1e-3};
     Vec3 impulse = {0, 0, 0};
     size_t touched = 0;
+    double walk = 0; // sum over steps and terms of (Q dt)^2; each Q enters the sums of 8 nodes
     for (int s = 0; s < 600; ++s) {
         if (s % 20 == 0) contact.refresh(*rock, tip, 0.0, 1e-3);
         const Vec3 onPick = contact.apply(*rock, tip, velocity);
         touched = std::max(touched, contact.inContact());
         rockStep(*rock);
+        for (const auto& q : rock->hourglass)
+            for (size_t e = 0; e < rock->numCells; ++e) walk += 8.0 * std::pow(double(q[e]) * rock->dt, 2);
         for (int i = 0; i < 3; ++i) {
             impulse[i] -= onPick[i] * rock->dt;
             tip[i] += velocity[i] * rock->dt;
@@ -64,7 +70,9 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     }
     const double scale = std::abs(impulse[0]) + std::abs(impulse[2]);
     REQUIRE(scale > 0);
-    for (int i = 0; i < 3; ++i) CHECK(std::abs(momentum[i] - impulse[i]) < 1e-9 * scale);
+    const double spread = 0.5 * std::numeric_limits<float>::epsilon() * std::sqrt(walk);
+    REQUIRE(10.0 * spread < 1e-7 * scale); // round-off far below what a force that does not cancel gives
+    for (int i = 0; i < 3; ++i) CHECK(std::abs(momentum[i] - impulse[i]) < 10.0 * spread);
     // The pick pushed forward and down: the rock moves that way.
     CHECK(impulse[0] > 0);
     CHECK(impulse[2] < 0);

@@ -418,6 +418,50 @@ TEST_CASE("rebuilding the rock carries its state and closes the energy balance",
     CHECK(eb.balanceErrorRel() < 2e-3);
 }
 
+TEST_CASE("cells a rebuild adds beside a twisted face start without hourglass forces",
+          "[solver][window][energy]") {
+    // An elastic block twisted by its initial velocities, v_x ~ (y - yc)(z - zc): each cell's
+    // share of the field is linear plus an hourglass mode, so the block's face at i = 4 ends up
+    // with a displacement twisted across it. The window then grows two cells ahead of that face;
+    // their new nodes take the face's displacements (constant along x), which hold the same
+    // twist. Hourglass forces from total displacements would start the new cells with the energy
+    // of that twist, and the account would gain it from nothing; in rate form they start at zero,
+    // and the balance closes to the time integration's error.
+    RockDynamics d;
+    RockMaterial mat = studyRock();
+    mat.kappa0 = mat.kappaResidual = 1e30; // elastic: all energy stays stored or kinetic
+    mat.tensileStrength = 1e30;
+    mat.crackStrainFull = 1e30;
+    mat.invCrackStrainFull = 1e-30;
+    const int nx = 4, ny = 6, nz = 6;
+    auto a = buildRockModel(box(nx, ny, nz), mat, d);
+    for (size_t n = 0; n < a->numNodes; ++n) {
+        const Ijk& p = a->topology.nodeIjk[n];
+        a->vx[n] = 2.0 * (p.j - 0.5 * ny) * (p.k - 0.5 * nz) / (0.25 * ny * nz);
+    }
+    updateEnergy(*a);
+    const double initialKinetic = a->energy.kinetic;
+    for (int s = 0; s < 200; ++s) rockStep(*a);
+    std::vector<Ijk> cells = box(nx + 2, ny, nz);
+    auto b = rebuildRockModel(*a, cells);
+    b->dt = a->dt;
+    // The new cells' nodes hold a twist: sum_a Gamma(a) u_a is not zero in them.
+    double twist = 0;
+    for (size_t e = 0; e < b->numCells; ++e) {
+        if (b->topology.cellIjk[e].i < nx) continue;
+        double H = 0;
+        for (int q = 0; q < 8; ++q) H += hex::gamma(0, q) * b->ux[b->topology.cellNodes[8 * e + size_t(q)]];
+        twist = std::max(twist, std::abs(H));
+    }
+    REQUIRE(twist > 1e-3 * d.voxel * 1e-3); // well above round-off
+    for (int s = 0; s < 200; ++s) rockStep(*b);
+    updateEnergy(*b);
+    EnergyAccount e = b->energy;
+    e.externalWork += initialKinetic;
+    REQUIRE(b->plasticReturns == 0);
+    CHECK(e.balanceErrorRel() < 1e-3);
+}
+
 TEST_CASE("a rebuilt rock's new cells start unstrained, also beside an eroded gap", "[solver][window]") {
     // Two rows of cells along x (j = 0, 1), one cell high. In row j = 0 the cells i = 0..2 have
     // eroded, and i = 3..5 beyond them are a fragment moved by half a cell; row j = 1 is intact and

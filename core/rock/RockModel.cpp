@@ -635,8 +635,8 @@ double boundaryPhase(RockModel& m) {
     return kineticFix;
 }
 
-/// Velocity gradient sums L_ij = sum_a v_ia dN_a/dx_j (times 4 h) and hourglass displacements
-/// H_ik = sum_a Gamma_k(a) u_ia of one cell, or of a group of lanes.
+/// Velocity gradient sums L_ij = sum_a v_ia dN_a/dx_j (times 4 h) and hourglass rates
+/// H_ik = sum_a Gamma_k(a) v_ia of one cell, or of a group of lanes.
 template <class T>
 struct CellSums {
     T L[3][3] = {};
@@ -645,29 +645,27 @@ struct CellSums {
 
 /// Adds local node A (at index n, or the lanes from n) of a cell.
 template <int A, class T>
-[[gnu::always_inline]] inline void addNode(const double* const v[3], const double* const u[3], size_t n,
-                                           CellSums<T>& c) {
+[[gnu::always_inline]] inline void addNode(const double* const v[3], size_t n, CellSums<T>& c) {
     constexpr double X = hex::xi(A), Y = hex::eta(A), Z = hex::zeta(A);
     constexpr double G0 = hex::gamma(0, A), G1 = hex::gamma(1, A), G2 = hex::gamma(2, A),
                      G3 = hex::gamma(3, A);
     for (int i = 0; i < 3; ++i) {
-        const T vi = lanes::load<T>(v[i] + n), ui = lanes::load<T>(u[i] + n);
+        const T vi = lanes::load<T>(v[i] + n);
         c.L[i][0] += vi * X;
         c.L[i][1] += vi * Y;
         c.L[i][2] += vi * Z;
-        c.H[i][0] += ui * G0;
-        c.H[i][1] += ui * G1;
-        c.H[i][2] += ui * G2;
-        c.H[i][3] += ui * G3;
+        c.H[i][0] += vi * G0;
+        c.H[i][1] += vi * G1;
+        c.H[i][2] += vi * G2;
+        c.H[i][3] += vi * G3;
     }
 }
 
 /// What the cell loop reads and writes.
 struct CellView {
     const RockMaterial* mat;
-    double gradScale, hgK, viscousRate, dtOverViscous;
+    double gradScale, hgK, invHgK, dt, viscousRate, dtOverViscous;
     const double* v[3];
-    const double* u[3];
     double *sxx, *syy, *szz, *sxy, *syz, *sxz, *epsP, *crack;
     float* hg[12];
     float* bulk;
@@ -721,21 +719,27 @@ static_assert(kChunk % lanes::kWidth == 0 && kChunk <= 64, "a chunk's flags fit 
     const T zero{};
     CellSums<T> k;
     // Local node a = col + 4 dz of cell r sits at nodeBase[col] + r + dz.
-    addNode<0>(c.v, c.u, nodeBase[0] + r, k);
-    addNode<1>(c.v, c.u, nodeBase[1] + r, k);
-    addNode<2>(c.v, c.u, nodeBase[2] + r, k);
-    addNode<3>(c.v, c.u, nodeBase[3] + r, k);
-    addNode<4>(c.v, c.u, nodeBase[0] + r + 1, k);
-    addNode<5>(c.v, c.u, nodeBase[1] + r + 1, k);
-    addNode<6>(c.v, c.u, nodeBase[2] + r + 1, k);
-    addNode<7>(c.v, c.u, nodeBase[3] + r + 1, k);
-    // Hourglass energy 1/2 k H(n+1)^2, reported one step later as that of step n: with the
-    // whole-step kinetic energy of the node phase it is what leapfrog conserves.
+    addNode<0>(c.v, nodeBase[0] + r, k);
+    addNode<1>(c.v, nodeBase[1] + r, k);
+    addNode<2>(c.v, nodeBase[2] + r, k);
+    addNode<3>(c.v, nodeBase[3] + r, k);
+    addNode<4>(c.v, nodeBase[0] + r + 1, k);
+    addNode<5>(c.v, nodeBase[1] + r + 1, k);
+    addNode<6>(c.v, nodeBase[2] + r + 1, k);
+    addNode<7>(c.v, nodeBase[3] + r + 1, k);
+    // The hourglass displacements in rate form, H(n+1) = H(n) + dt sum_a Gamma(a) v_a(n+1/2), with
+    // H(n) = Q(n) / k from the stored forces: the same as sum_a Gamma(a) u_a(n+1) for a cell that
+    // has been live since u = 0, and zero for a cell the window has just added, whatever the
+    // displacements its nodes inherit. Hourglass energy 1/2 k H(n+1)^2, reported one step later
+    // as that of step n: with the whole-step kinetic energy of the node phase it is what leapfrog
+    // conserves.
     T h2{};
     for (int i = 0; i < 3; ++i)
         for (int m = 0; m < 4; ++m) {
-            h2 += k.H[i][m] * k.H[i][m];
-            store(c.hg[4 * i + m] + e, lanes::toFloat(live ? c.hgK * k.H[i][m] : zero));
+            const T H =
+                c.invHgK * lanes::toDouble(lanes::loadFloat<T>(c.hg[4 * i + m] + e)) + c.dt * k.H[i][m];
+            h2 += H * H;
+            store(c.hg[4 * i + m] + e, lanes::toFloat(live ? c.hgK * H : zero));
         }
     sums.hgEnergy += live ? h2 : zero;
 
@@ -788,14 +792,13 @@ void cellPhase(RockModel& m) {
     c.mat = &m.material;
     c.gradScale = dt / (4.0 * h); // velocity sums -> strain increment
     c.hgK = m.hourglassStiffness;
+    c.invHgK = m.hourglassStiffness > 0 ? 1.0 / m.hourglassStiffness : 0.0;
+    c.dt = dt;
     c.viscousRate = viscous / dt;
     c.dtOverViscous = viscous > 0 ? dt / viscous : 0.0; // qOld is 0 when viscous is
     c.v[0] = m.vx.data();
     c.v[1] = m.vy.data();
     c.v[2] = m.vz.data();
-    c.u[0] = m.ux.data();
-    c.u[1] = m.uy.data();
-    c.u[2] = m.uz.data();
     c.sxx = m.sxx.data();
     c.syy = m.syy.data();
     c.szz = m.szz.data();
