@@ -657,3 +657,137 @@ TEST_CASE("pore pressure is capped: a source above the cap takes the cap", "[cou
     for (const WetCell& w : pore.loaded()) CHECK(w.pressure == 60e6);
     CHECK(pore.maxEffective() == 60e6);
 }
+
+namespace {
+/// The pressures of the last loads(), by cell position.
+std::map<std::array<int, 3>, double> pressuresByCell(const RockModel& rock, const PorePressure& pore) {
+    std::map<std::array<int, 3>, double> out;
+    for (const WetCell& w : pore.loaded()) {
+        const Ijk& c = rock.topology.cellIjk[w.cell];
+        out[{c.i, c.j, c.k}] = w.pressure;
+    }
+    return out;
+}
+} // namespace
+
+TEST_CASE("pore pressure with flow: a crack fills at the cubic law's rate", "[coupling][pore]") {
+    // One cracked cell at the rock's top, wetted at p through its face on the air: backward Euler
+    // over a step dt gives p1 = c p dt / (S + c dt), c = w^3 / (12 mu), S = h^3 (1 - nu^2) / E.
+    // Over dt = tau = S / c the cell takes p / 2, over the next 3 p / 4; with half the opening the
+    // conductance is an eighth and the same step gives p / 9.
+    const double h = 1e-3, p = 40e6;
+    auto rock = block(1, 1, 1, h);
+    const uint32_t e = rock->index->cellIndex({0, 0, -1});
+    const RockMaterial& mat = rock->material;
+    const double storage = h * h * h * (1.0 - mat.poisson * mat.poisson) / mat.youngs;
+    const double w = 5e-6;
+    const double c = w * w * w / (12.0 * PorePressure::kWaterViscosity), tau = storage / c;
+    rock->crackStrain[e] = w / h;
+    PorePressure pore;
+    pore.setFlow(true);
+    std::vector<NodeLoad> loads;
+    rock->dt = tau; // the first call's step
+    pore.loads(*rock, {{e, p}}, loads);
+    REQUIRE(pore.cells() == 1);
+    CHECK(pore.loaded()[0].pressure == Approx(0.5 * p).epsilon(1e-10));
+    rock->time += tau;
+    pore.loads(*rock, {{e, p}}, loads);
+    CHECK(pore.loaded()[0].pressure == Approx(0.75 * p).epsilon(1e-10));
+
+    PorePressure narrow;
+    narrow.setFlow(true);
+    rock->crackStrain[e] = 0.5 * w / h;
+    narrow.loads(*rock, {{e, p}}, loads);
+    CHECK(narrow.loaded()[0].pressure == Approx(p / 9.0).epsilon(1e-10));
+    // Not wetted any more: the water runs out through the same face, p2 = S p1 / (S + c dt).
+    rock->time += tau;
+    narrow.loads(*rock, {}, loads);
+    CHECK(narrow.loaded()[0].pressure == Approx(p / 9.0 * 8.0 / 9.0).epsilon(1e-10));
+}
+
+TEST_CASE("pore pressure with flow: a buried crack from the jet to a void loses its pressure linearly",
+          "[coupling][pore]") {
+    // A crack along x through the middle layer of a block, intact rock all round it: the wetted
+    // cell i = 0 (buried: its crack's mouth is one face on the water), open cells up to i = 5, an
+    // eroded cell at i = 6. At steady state (a step far longer than the fill time) the conductances
+    // are seven equal ones in series, water -> 0 -> ... -> 5 -> void: p_i = p (6 - i) / 7. A
+    // partly cracked cell beside i = 3 is a dead end and takes p_3. Closed at i = 6 instead (the
+    // cell intact), there is no flow and the whole crack stands at p.
+    const double h = 1e-3, p = 40e6;
+    auto rock = block(8, 3, 3, h); // cells i 0..7, j 0..2, k -3..-1
+    for (int i = 0; i <= 5; ++i) setDamage(*rock, {i, 1, -2}, 1.0);
+    setDamage(*rock, {3, 0, -2}, 0.5);
+    const uint32_t source = rock->index->cellIndex({0, 1, -2}), gap = rock->index->cellIndex({6, 1, -2});
+    rock->dt = 1e6; // steady: S / dt below 1e-12 of the conductances
+
+    PorePressure closed;
+    closed.setFlow(true);
+    std::vector<NodeLoad> loads;
+    closed.loads(*rock, {{source, p}}, loads);
+    auto got = pressuresByCell(*rock, closed);
+    REQUIRE(got.size() == 7);
+    for (const auto& [c, q] : got) CHECK(q == Approx(p).epsilon(1e-9));
+
+    rock->status[gap] = uint8_t(CellStatus::Eroded);
+    PorePressure pore;
+    pore.setFlow(true);
+    loads.clear();
+    pore.loads(*rock, {{source, p}}, loads);
+    got = pressuresByCell(*rock, pore);
+    REQUIRE(got.size() == 7);
+    for (int i = 0; i <= 5; ++i) {
+        INFO("cell " << i);
+        CHECK(got.at({i, 1, -2}) == Approx(p * (6 - i) / 7.0).epsilon(1e-9));
+    }
+    CHECK(got.at({3, 0, -2}) == Approx(p * 3 / 7.0).epsilon(1e-9));
+    CHECK(pore.unknowns() == 7);
+    // The loads are still D p on each cell's faces: the partly cracked cell's D is 0.5.
+    const auto summed = summedLoads(loads);
+    const uint32_t partial = rock->index->cellIndex({3, 0, -2});
+    const uint32_t corner = rock->topology.cellNodes[8 * size_t(partial)]; // local node 0: (-, -, -)
+    CHECK(summed.at(corner)[1] == Approx(-0.5 * (p * 3 / 7.0) * 0.25 * h * h).epsilon(1e-9));
+
+    // The upper bound on the same network: no loss.
+    PorePressure bound;
+    loads.clear();
+    bound.loads(*rock, {{source, p}}, loads);
+    for (const WetCell& w : bound.loaded()) CHECK(w.pressure == p);
+}
+
+TEST_CASE("pore pressure with flow: a crack open to the air along its length leaks through its top",
+          "[coupling][pore]") {
+    // The crack in the top layer: each open cell loses water through its face on the air as well
+    // as along the crack. At steady state, with the conductance c of every face: the wetted cell 0
+    // draws on the water through its top, 2 p_0 - p_1 = p; inside, 3 p_i = p_{i-1} + p_{i+1}; the
+    // last one (i = N = 6, its far face on intact rock) 2 p_N = p_{N-1}. The oracle solves that
+    // tridiagonal system directly (Thomas).
+    const double h = 1e-3, p = 25e6;
+    const int n = 6;
+    auto rock = block(n + 2, 3, 2, h);
+    for (int i = 0; i <= n; ++i) setDamage(*rock, {i, 1, -1}, 1.0);
+    rock->dt = 1e6; // steady: S / dt below 1e-12 of the conductances
+    PorePressure pore;
+    pore.setFlow(true);
+    std::vector<NodeLoad> loads;
+    pore.loads(*rock, {{rock->index->cellIndex({0, 1, -1}), p}}, loads);
+    const auto got = pressuresByCell(*rock, pore);
+    REQUIRE(got.size() == size_t(n + 1));
+
+    const size_t m = size_t(n) + 1;
+    std::vector<double> diag(m, 3.0), rhs(m, 0.0), x(m);
+    diag[0] = 2.0;
+    diag[m - 1] = 2.0;
+    rhs[0] = p;
+    for (size_t i = 1; i < m; ++i) { // forward elimination, off-diagonals -1
+        const double f = -1.0 / diag[i - 1];
+        diag[i] -= f * -1.0;
+        rhs[i] -= f * rhs[i - 1];
+    }
+    x[m - 1] = rhs[m - 1] / diag[m - 1];
+    for (size_t i = m - 1; i-- > 0;) x[i] = (rhs[i] + x[i + 1]) / diag[i];
+    for (int i = 0; i <= n; ++i) {
+        INFO("cell " << i);
+        CHECK(got.at({i, 1, -1}) == Approx(x[size_t(i)]).epsilon(1e-9));
+        if (i > 0) CHECK(got.at({i, 1, -1}) < got.at({i - 1, 1, -1})); // falls away from the jet
+    }
+}
