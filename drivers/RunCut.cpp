@@ -285,7 +285,6 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             {"water_time_s", jet->waterTime()},
             {"coupling_rate", scene.jet.couplingRate},
             {"pore_pressure", scene.jet.porePressure},
-            {"pore_flow", scene.jet.poreFlow},
             {"pore_cells_max", jet->poreCellsMax()},
             {"pore_cells_mean", jet->poreCellsMean()},
             {"pore_effective_max_MPa", jet->poreEffectiveMax() * 1e-6},

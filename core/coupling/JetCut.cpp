@@ -40,7 +40,6 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     mWall.trackPressure(mPore);
     // The water in a crack stands at most at the jet's stagnation pressure (coupling/PorePressure.h).
     mPorePressure.setCap(0.5 * scene.water.density * mLayout.speed * mLayout.speed);
-    mPorePressure.setFlow(scene.jet.poreFlow);
     sph::NozzleDesc nd;
     nd.exit = plus(tip, mLayout.exit);
     nd.axis = mLayout.direction;

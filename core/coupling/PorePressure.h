@@ -12,25 +12,6 @@
 // fill at once: at the model's speed-up the flow in the cracks is not resolved, so this is the
 // upper bound of the effect). A cell reached from several sources takes the largest pressure.
 //
-// Flow (setFlow(true), the default of a cut: `jet.pore_flow`). The upper bound above lets the
-// pressure into any crack at once and through any length of open crack without loss, so a crack
-// that opens anywhere takes the pump's pressure, opens further and takes its neighbours with it:
-// in a cut it fractures the whole band. With flow, the water has to get into a crack through the
-// crack itself. Each cracked cell holds water at its own pressure p, the state of the model, and
-// exchanges it with its face neighbours through the cubic law of flow between parallel plates:
-// a crack of opening w (the cell's crack strain times its edge, the crack band's opening) has the
-// conductance c = w^3 / (12 mu) across a face (mu the water's viscosity; two cells in series, the
-// harmonic mean), and stores S = h^3 / E' per pascal (the opening of a crack of the cell's size
-// under its pressure, E' = E / (1 - nu^2)). A wetted cell draws on the water outside through its
-// crack's mouth (conductance c to the water's pressure); a cracked cell's face on a void (an
-// eroded cell, the air above the rock's top) that is not wetted lets the water out (to zero). So a
-// crack fills in about tau = S / c = 12 mu h^3 / (E' w^3): at h = 0.625 mm and E' = 32 GPa, 4e-8 s
-// when it is open through (w = 13 um), 1e-4 s at w = 1 um (the pick crosses the cell in 6e-5 s at
-// 10 m/s), and a crack only starting to open takes none. The pressures advance by backward Euler
-// over the rock's time between two calls (unconditionally stable: the open cells, far faster than
-// a step, sit at their steady state). Faces on rock beyond the model's box (other than its top)
-// pass nothing.
-//
 // What it does. Biot's effective stress with the damage as Biot coefficient: the total stress of
 // a cell at pore pressure p is sigma' - D p I, where sigma' is the stress of the rock's
 // constitutive law (rock/Material.h), which then carries the tension that cracks the cell further.
@@ -43,9 +24,7 @@
 
 #include "rock/RockModel.h"
 
-#include <array>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 namespace jetpick {
@@ -62,9 +41,6 @@ class PorePressure {
     /// the wall's transient pressures, the water hammer of an impact, last too short to fill a
     /// crack); unbounded by default.
     void setCap(double cap) { mCap = cap; }
-    /// Flow (see above) or the upper bound without loss (the default of the class).
-    void setFlow(bool flow) { mFlow = flow; }
-    static constexpr double kWaterViscosity = 1.0e-3; ///< Pa s, water at 20 C
 
     /// Appends the pore-pressure node loads of the cells the water of `wet` reaches to `out` (one
     /// entry per cell node: callers merge them, as addNodeLoads() does). Deterministic: the result
@@ -77,35 +53,12 @@ class PorePressure {
     /// The cells at pore pressure in the last loads(), with their pressures (ascending cell index).
     std::vector<WetCell> loaded() const;
 
-    /// Of the last loads() with flow: the conjugate-gradient iterations and the cells solved for.
-    size_t iterations() const { return mIterations; }
-    size_t unknowns() const { return mUnknownCells.size(); }
-
   private:
-    /// The loads with flow: the cracked cells' pressures advanced to rock.time.
-    void flow(const RockModel& rock, const std::vector<WetCell>& sources);
-
     std::vector<double> mPressure;  ///< per rock cell: the pressure reached, < 0 where none
     std::vector<uint32_t> mReached; ///< cells whose mPressure is set, in cell order after loads()
     std::vector<uint32_t> mQueue;
     double mMaxEffective = 0;
     double mCap = 1e300;
-    bool mFlow = false;
-    // With flow: the cracked cells' pressures of the last call by position (the rock's cells are
-    // renumbered when its window moves) and its time; per cell the source pressure (< 0 where
-    // none) and the unknown's number (-1 where none); the system's rows.
-    std::vector<std::pair<Ijk, double>> mState;
-    double mStateTime = 0;
-    std::vector<double> mSource;
-    std::vector<int32_t> mUnknownOf;
-    std::vector<uint32_t> mUnknownCells;
-    std::vector<std::array<int32_t, 6>> mNeighbours;
-    std::vector<std::array<double, 6>> mConductance;
-    std::vector<double> mDiagonal, mRhs;
-    const RockModel* mBoxRock = nullptr;
-    size_t mBoxCells = 0;
-    Ijk mBoxLo{0, 0, 0}, mBoxHi{0, 0, 0};
-    size_t mIterations = 0;
 };
 
 } // namespace jetpick

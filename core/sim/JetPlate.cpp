@@ -208,7 +208,6 @@ JetBlockResult runJetOnBlock(const SceneDesc& scene, double pressure, double len
     RockWall wall(dx, fluid.kernel().support());
     wall.trackPressure(scene.jet.porePressure);
     PorePressure pore;
-    pore.setFlow(scene.jet.poreFlow);
     std::vector<WetCell> wet;
     const Box region{{-8 * h, -8 * h, -6 * h}, {8 * h, 8 * h, h}};
     fluid.setSolid([&rock](double x, double y, double z) { return inIntactRock(*rock, x, y, z); });

@@ -178,9 +178,6 @@ std::vector<ParamSpec> buildTable() {
              "water time per rock time: 1 runs both on one clock, less runs the water slower"),
         boolean("jet.pore_pressure", M(jet.porePressure),
                 "water in the cracked cells it wets pushes them apart (Biot, damage as coefficient)"),
-        boolean("jet.pore_flow", M(jet.poreFlow),
-                "with jet.pore_pressure: the water fills the cracks through their openings (cubic law) "
-                "and runs out where they meet a void or the air; false: at once and without loss"),
         real("jet.inclination_deg", "deg", 1.0, -1.0, 90.0, incl, M(jet.inclination),
              "jet axis angle from the vertical; -1 takes the mode preset"),
 

@@ -111,9 +111,6 @@ struct JetDesc {
     /// Water in the cracked cells it wets adds its pressure to their effective stress (DESIGN
     /// §2.1, coupling/PorePressure.h); off by default.
     bool porePressure = false;
-    /// With porePressure: the water fills the cracks by flowing through them (cubic law) and runs
-    /// out where they meet a void or the air; false is the upper bound (at once, without loss).
-    bool poreFlow = true;
 };
 
 /// A laboratory specimen test on the voxel rock (the rock-only scene type).
