@@ -64,7 +64,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
     // Said even with --quiet: a result with it on is not one to take for the rock's.
     if (scene.jet.porePressure && scene.jet.mode != "none")
         std::cerr << "jetpick: jet.pore_pressure is experimental: in a cut it fractures the whole band "
-                     "and the energy account does not close (docs/decisions.md, \"Pore pressure\")\n";
+                     "(docs/decisions.md, \"Pore pressure\")\n";
 
     const int snapshots = scene.output.vtkSnapshots;
     std::vector<std::pair<double, std::string>> pvd;
