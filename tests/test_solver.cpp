@@ -453,7 +453,7 @@ TEST_CASE("cells a rebuild adds beside a twisted face start without hourglass fo
         for (int q = 0; q < 8; ++q) H += hex::gamma(0, q) * b->ux[b->topology.cellNodes[8 * e + size_t(q)]];
         twist = std::max(twist, std::abs(H));
     }
-    REQUIRE(twist > 1e-3 * d.voxel * 1e-3); // well above round-off
+    REQUIRE(twist > 1e-6 * d.voxel); // far above round-off
     for (int s = 0; s < 200; ++s) rockStep(*b);
     updateEnergy(*b);
     EnergyAccount e = b->energy;

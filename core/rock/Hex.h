@@ -9,9 +9,12 @@
 // the same for every cell. The hourglass base vectors are
 //   Gamma_1 = eta zeta, Gamma_2 = xi zeta, Gamma_3 = xi eta, Gamma_4 = xi eta zeta,
 // which for a cube are orthogonal to every linear field, so a uniform strain field produces no
-// hourglass force (the patch test). Hourglass forces use the total (small-strain) form
-//   f_ia = -k sum_k Gamma_k(a) q_ik,  q_ik = sum_b Gamma_k(b) u_ib,  k = c_hg (lambda + 2 mu) h / 8,
-// which for c_hg ~ 0.1 is near the fully integrated cube's stiffness in the shear hourglass modes.
+// hourglass force (the patch test). Hourglass forces
+//   f_ia = -k sum_k Gamma_k(a) q_ik,  k = c_hg (lambda + 2 mu) h / 8,
+// with q_ik = sum_b Gamma_k(b) u_ib for a cell live since u = 0, kept in rate form
+// (q += dt sum_b Gamma_k(b) v_ib), so that a cell the moving window adds starts at q = 0 whatever
+// displacements its nodes inherit; for c_hg ~ 0.1 the stiffness is near the fully integrated
+// cube's in the shear hourglass modes.
 
 namespace jetpick::hex {
 

@@ -119,7 +119,7 @@ struct RockModel {
     PaddedArray<double> sxx, syy, szz, sxy, syz, sxz; ///< Cauchy stress, Pa
     PaddedArray<double> plasticStrain;                ///< equivalent plastic strain, -
     PaddedArray<double> crackStrain;                  ///< Rankine crack strain, -
-    PaddedArray<float> hourglass[12];                 ///< k q_ik at [4 i + k][e], N
+    PaddedArray<float> hourglass[12];                 ///< k q_ik at [4 i + k][e] (rate form, rock/Hex.h), N
     PaddedArray<float> bulkStress;                    ///< bulk viscous stress, Pa
     PaddedArray<float> strength;                      ///< strength factor of the cell, -
     PaddedArray<uint8_t> status;                      ///< CellStatus
