@@ -61,32 +61,14 @@ struct Kernel {
                                               : gradientFactorAt<KernelKind::CubicSpline>(q);
     }
 
-    /// The same for a kernel kind known at compile time (the particle loops).
+    /// The same for a kernel kind known at compile time: the shapes below times their scales.
     template <KernelKind K, class T>
     [[gnu::always_inline]] T valueAt(T q) const {
-        if constexpr (K == KernelKind::WendlandC2) {
-            const T t = lanes::vmax(T(1.0 - 0.5 * q), T{});
-            const T t2 = t * t;
-            return norm * t2 * t2 * (2.0 * q + 1.0);
-        } else {
-            const T inner = T{} + 1.0 - 1.5 * q * q + 0.75 * q * q * q;
-            const T t = lanes::vmax(T(2.0 - q), T{});
-            const T outer = 0.25 * t * t * t;
-            return norm * (q < 1.0 ? inner : outer);
-        }
+        return norm * valueShapeAt<K>(q);
     }
     template <KernelKind K, class T>
     [[gnu::always_inline]] T gradientFactorAt(T q) const {
-        if constexpr (K == KernelKind::WendlandC2) {
-            const T t = lanes::vmax(T(1.0 - 0.5 * q), T{});
-            return gradScale * t * t * t;
-        } else {
-            // W'(q)/(h^2 q): inner s(-3 + 9/4 q), outer -3/4 s (2 - q)^2 / q (q >= 1: no division by 0).
-            const T t = lanes::vmax(T(2.0 - q), T{});
-            const T inner = 2.25 * q - 3.0;
-            const T outer = -0.75 * t * t / lanes::vmax(q, T{} + 1.0);
-            return gradScale * (q < 1.0 ? inner : outer);
-        }
+        return gradScale * gradientShapeAt<K>(q);
     }
     /// W / norm from q, in the element type of T (float lanes too).
     template <KernelKind K, class T>
@@ -112,6 +94,7 @@ struct Kernel {
             const T t = lanes::vmax(T(S(1) - S(0.5) * q), T{});
             return t * t * t;
         } else {
+            // W'(q)/(h^2 q): inner s(-3 + 9/4 q), outer -3/4 s (2 - q)^2 / q (q >= 1: no division by 0).
             const T t = lanes::vmax(T(S(2) - q), T{});
             const T inner = S(2.25) * q - S(3);
             const T outer = S(-0.75) * t * t / lanes::vmax(q, T(T{} + S(1)));
