@@ -8,6 +8,7 @@
 #include "SweepFile.h"
 #include "sim/Fidelity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fmt/core.h>
@@ -15,6 +16,7 @@
 #include <iostream>
 #include <map>
 #include <omp.h>
+#include <set>
 #include <sstream>
 
 namespace jetpick::driver {
@@ -40,6 +42,66 @@ bool sceneAsPlanned(const std::string& dir, const SweepRun& r) {
     std::ostringstream text;
     text << in.rdbuf();
     return in && text.str() == r.resolvedText;
+}
+
+/// --resume after the sweep's runs were renumbered (a value added to a list, a list reordered, more
+/// repeats): a completed run folder whose scene the sweep now plans under another name moves to
+/// that name, with its log, instead of being run again; its manifest keeps the command line it ran
+/// with. A folder whose scene no run plans is left alone unless a moved run takes its name, as a
+/// rerun would overwrite it. Folders move through a staging folder, so that two runs can swap
+/// names. Returns the moves made (from, to).
+std::vector<std::pair<std::string, std::string>> moveRenumberedRuns(const std::string& out,
+                                                                    const std::vector<SweepRun>& runs) {
+    const fs::path dir = fs::path(out) / "runs";
+    std::vector<std::pair<std::string, std::string>> moves;
+    if (!fs::is_directory(dir)) return moves;
+    std::vector<bool> inPlace(runs.size());
+    std::set<std::string> kept;
+    for (size_t k = 0; k < runs.size(); ++k) {
+        const std::string d = (dir / runs[k].name).string();
+        inPlace[k] = runCompleted(d) && sceneAsPlanned(d, runs[k]);
+        if (inPlace[k]) kept.insert(runs[k].name);
+    }
+    // The completed folders not kept in place, by scene (the first by name for equal scenes).
+    std::vector<std::string> names;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (e.is_directory() && name[0] != '.' && !kept.count(name)) names.push_back(name);
+    }
+    std::sort(names.begin(), names.end());
+    std::map<std::string, std::string> byScene;
+    for (const std::string& name : names) {
+        if (!runCompleted((dir / name).string())) continue;
+        std::ifstream in(dir / name / "scene.resolved.toml", std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        if (in) byScene.emplace(text.str(), name);
+    }
+    for (size_t k = 0; k < runs.size(); ++k) {
+        if (inPlace[k]) continue;
+        const auto found = byScene.find(runs[k].resolvedText);
+        if (found == byScene.end()) continue;
+        moves.emplace_back(found->second, runs[k].name);
+        byScene.erase(found);
+    }
+    if (moves.empty()) return moves;
+    const fs::path stage = dir / ".renumbered";
+    fs::remove_all(stage);
+    fs::create_directory(stage);
+    const auto moveRun = [](const fs::path& fromDir, const std::string& from, const fs::path& toDir,
+                            const std::string& to) {
+        fs::rename(fromDir / from, toDir / to);
+        if (fs::exists(fromDir / (from + ".log")))
+            fs::rename(fromDir / (from + ".log"), toDir / (to + ".log"));
+    };
+    for (const auto& [from, to] : moves) moveRun(dir, from, stage, from);
+    for (const auto& [from, to] : moves) {
+        fs::remove_all(dir / to);
+        fs::remove(dir / (to + ".log"));
+        moveRun(stage, from, dir, to);
+    }
+    fs::remove_all(stage);
+    return moves;
 }
 
 /// What decides a run's pick-alone twin: the scene with the water and the jet left out.
@@ -253,6 +315,17 @@ int sweepCommand(const SweepOptions& opt) {
     }
 
     // 3. The runs, `jobs` processes at once.
+    if (opt.resume) {
+        try {
+            for (const auto& [from, to] : moveRenumberedRuns(out, runs))
+                if (!opt.quiet)
+                    std::cout << to << ": completed as " << from
+                              << " on the same scene; moved, not run again\n";
+        } catch (const std::exception& e) {
+            std::cerr << "jetpick: sweep --resume: " << e.what() << "\n";
+            return kIo;
+        }
+    }
     std::vector<size_t> pending;
     for (size_t k = 0; k < runs.size(); ++k) {
         const std::string dir = out + "/runs/" + runs[k].name;

@@ -147,6 +147,9 @@ int runCommand(const RunOptions& opt) {
     try {
         // 2. Run folder: the resolved scene and the manifest of how the run was made.
         makeDirectory(out);
+        // An earlier run's summary goes first: a folder whose run is stopped before its own summary
+        // must not read as completed on this scene (sweep --resume keeps such folders).
+        fs::remove(out + "/summary.json");
         writeTextAtomic(out + "/scene.resolved.toml", resolvedSceneText(scene));
         json manifest = {{"program", "jetpick"},
                          {"command_line", opt.commandLine},

@@ -174,6 +174,32 @@ TEST_CASE("jetpick sweep: runs, pick-alone baselines, decrease rates, --resume",
     CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0002" / "summary.json") != written);
     CHECK(readCsv(dir / "out" / "results.csv").at(1).at("mode") == "JFP");
 
+    // Renumbered runs (the list reversed): each completed run moves, with its log, to the name its
+    // scene has now, the two swapping names, and nothing runs again.
+    const auto jfpWritten = fs::last_write_time(dir / "out" / "runs" / "run-0002" / "summary.json");
+    const double aloneFc = summaryFc(dir / "out" / "runs" / "run-0001"),
+                 jfpFc = summaryFc(dir / "out" / "runs" / "run-0002");
+    writeFile(dir / "out" / "runs" / "run-0002.log", "the JFP run's log\n");
+    writeFile(dir / "s.toml", kTiny + "[vary]\n\"jet.mode\" = [\"JFP\", \"none\"]\n");
+    REQUIRE(shell(sweep + " --resume") == 0);
+    CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0001" / "summary.json") == jfpWritten);
+    CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0002" / "summary.json") == aloneWritten);
+    CHECK(summaryFc(dir / "out" / "runs" / "run-0001") == jfpFc);
+    CHECK(summaryFc(dir / "out" / "runs" / "run-0002") == aloneFc);
+    {
+        std::ifstream log(dir / "out" / "runs" / "run-0001.log");
+        std::string line;
+        std::getline(log, line);
+        CHECK(line == "the JFP run's log");
+    }
+    CHECK(!fs::exists(dir / "out" / "runs" / ".renumbered"));
+    const auto swapped = readCsv(dir / "out" / "results.csv");
+    REQUIRE(swapped.size() == 2);
+    CHECK(swapped[0].at("mode") == "JFP");
+    CHECK(swapped[0].at("baseline") == "run-0002");
+    CHECK(std::stod(swapped[0].at("decrease_rate_pct")) ==
+          Approx(100.0 * (aloneFc - jfpFc) / aloneFc).epsilon(1e-12));
+
     // Jets without a pick-alone run of their scene get one added, shared by equal scenes.
     writeFile(dir / "jets.toml",
               kTiny + "[vary]\n\"jet.mode\" = [\"JCP\", \"JFP\"]\n\"jet.pressure_MPa\" = [25, 40]\n");
@@ -185,6 +211,21 @@ TEST_CASE("jetpick sweep: runs, pick-alone baselines, decrease rates, --resume",
     CHECK(index[4].at("kind") == "baseline");
     for (size_t k = 0; k < 4; ++k) CHECK(index[k].at("baseline") == "alone-0001");
     CHECK(!fs::exists(dir / "jets" / "runs" / "run-0001" / "summary.json")); // --expand runs nothing
+}
+
+TEST_CASE("a run stopped early leaves no earlier run's summary behind", "[sweep][cli]") {
+    const fs::path dir = jetpick::test::tempDir("stopped");
+    fs::create_directories(dir / "run");
+    writeFile(dir / "run" / "summary.json", "{\"status\": \"completed\"}\n"); // an earlier run's
+    // A long cut, killed once it has written its scene: the old summary must be gone by then.
+    const std::string run = std::string(JETPICK_BINARY) +
+                            " run --fidelity coarse --set pick.travel_mm=200 --out " +
+                            (dir / "run").string() + " --quiet --threads 1";
+    REQUIRE(shell("( " + run + " > /dev/null 2>&1 & p=$!; for i in $(seq 600); do [ -s " +
+                  (dir / "run" / "manifest.json").string() +
+                  " ] && break; sleep 0.05; done; kill $p; wait $p; true )") == 0);
+    CHECK(fs::exists(dir / "run" / "scene.resolved.toml"));
+    CHECK(!fs::exists(dir / "run" / "summary.json"));
 }
 
 TEST_CASE("jetpick sweep --expand: GNU parallel runs the command lines, --resume collects", "[sweep][cli]") {
