@@ -49,12 +49,14 @@ bool sceneAsPlanned(const std::string& dir, const SweepRun& r) {
 /// that name, with its log, instead of being run again; its manifest keeps the command line it ran
 /// with. A folder whose scene no run plans is left alone unless a moved run takes its name, as a
 /// rerun would overwrite it. Folders move through a staging folder, so that two runs can swap
-/// names. Returns the moves made (from, to).
+/// names; a move that was stopped leaves its runs staged, and the next resume takes them from
+/// there. Returns the moves made (from, relative to runs/, and to).
 std::vector<std::pair<std::string, std::string>> moveRenumberedRuns(const std::string& out,
                                                                     const std::vector<SweepRun>& runs) {
     const fs::path dir = fs::path(out) / "runs";
-    std::vector<std::pair<std::string, std::string>> moves;
-    if (!fs::is_directory(dir)) return moves;
+    std::vector<std::pair<std::string, std::string>> made;
+    if (!fs::is_directory(dir)) return made;
+    const std::string stagePrefix = ".renumbered-";
     std::vector<bool> inPlace(runs.size());
     std::set<std::string> kept;
     for (size_t k = 0; k < runs.size(); ++k) {
@@ -62,21 +64,29 @@ std::vector<std::pair<std::string, std::string>> moveRenumberedRuns(const std::s
         inPlace[k] = runCompleted(d) && sceneAsPlanned(d, runs[k]);
         if (inPlace[k]) kept.insert(runs[k].name);
     }
-    // The completed folders not kept in place, by scene (the first by name for equal scenes).
-    std::vector<std::string> names;
+    // The completed folders not kept in place and those a stopped move left staged, by scene (the
+    // first by path for equal scenes).
+    std::vector<fs::path> folders;
     for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
         const std::string name = e.path().filename().string();
-        if (e.is_directory() && name[0] != '.' && !kept.count(name)) names.push_back(name);
+        if (!e.is_directory()) continue;
+        if (name.rfind(stagePrefix, 0) == 0) {
+            for (const fs::directory_entry& staged : fs::directory_iterator(e.path()))
+                if (staged.is_directory()) folders.push_back(staged.path());
+        } else if (name[0] != '.' && !kept.count(name)) {
+            folders.push_back(e.path());
+        }
     }
-    std::sort(names.begin(), names.end());
-    std::map<std::string, std::string> byScene;
-    for (const std::string& name : names) {
-        if (!runCompleted((dir / name).string())) continue;
-        std::ifstream in(dir / name / "scene.resolved.toml", std::ios::binary);
+    std::sort(folders.begin(), folders.end());
+    std::map<std::string, fs::path> byScene;
+    for (const fs::path& folder : folders) {
+        if (!runCompleted(folder.string())) continue;
+        std::ifstream in(folder / "scene.resolved.toml", std::ios::binary);
         std::ostringstream text;
         text << in.rdbuf();
-        if (in) byScene.emplace(text.str(), name);
+        if (in) byScene.emplace(text.str(), folder);
     }
+    std::vector<std::pair<fs::path, std::string>> moves;
     for (size_t k = 0; k < runs.size(); ++k) {
         if (inPlace[k]) continue;
         const auto found = byScene.find(runs[k].resolvedText);
@@ -84,24 +94,34 @@ std::vector<std::pair<std::string, std::string>> moveRenumberedRuns(const std::s
         moves.emplace_back(found->second, runs[k].name);
         byScene.erase(found);
     }
-    if (moves.empty()) return moves;
-    const fs::path stage = dir / ".renumbered";
-    fs::remove_all(stage);
+    if (moves.empty()) return made;
+    int free = 0;
+    while (fs::exists(dir / (stagePrefix + std::to_string(free)))) ++free;
+    const fs::path stage = dir / (stagePrefix + std::to_string(free));
     fs::create_directory(stage);
-    const auto moveRun = [](const fs::path& fromDir, const std::string& from, const fs::path& toDir,
-                            const std::string& to) {
-        fs::rename(fromDir / from, toDir / to);
-        if (fs::exists(fromDir / (from + ".log")))
-            fs::rename(fromDir / (from + ".log"), toDir / (to + ".log"));
+    const auto log = [](const fs::path& run) { return fs::path(run.string() + ".log"); };
+    const auto moveRun = [&](const fs::path& from, const fs::path& to) {
+        fs::rename(from, to);
+        if (fs::exists(log(from))) fs::rename(log(from), log(to));
     };
-    for (const auto& [from, to] : moves) moveRun(dir, from, stage, from);
-    for (const auto& [from, to] : moves) {
-        fs::remove_all(dir / to);
-        fs::remove(dir / (to + ".log"));
-        moveRun(stage, from, dir, to);
+    for (size_t m = 0; m < moves.size(); ++m) {
+        made.emplace_back(fs::relative(moves[m].first, dir).string(), moves[m].second);
+        moveRun(moves[m].first, stage / std::to_string(m));
     }
-    fs::remove_all(stage);
-    return moves;
+    for (size_t m = 0; m < moves.size(); ++m) {
+        const fs::path to = dir / moves[m].second;
+        fs::remove_all(to);
+        fs::remove(log(to));
+        moveRun(stage / std::to_string(m), to);
+    }
+    // The stages emptied, this one's and a stopped move's.
+    std::vector<fs::path> empty;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir))
+        if (e.is_directory() && e.path().filename().string().rfind(stagePrefix, 0) == 0 &&
+            fs::is_empty(e.path()))
+            empty.push_back(e.path());
+    for (const fs::path& e : empty) fs::remove(e);
+    return made;
 }
 
 /// What decides a run's pick-alone twin: the scene with the water and the jet left out.

@@ -192,13 +192,20 @@ TEST_CASE("jetpick sweep: runs, pick-alone baselines, decrease rates, --resume",
         std::getline(log, line);
         CHECK(line == "the JFP run's log");
     }
-    CHECK(!fs::exists(dir / "out" / "runs" / ".renumbered"));
+    CHECK(!fs::exists(dir / "out" / "runs" / ".renumbered-0"));
     const auto swapped = readCsv(dir / "out" / "results.csv");
     REQUIRE(swapped.size() == 2);
     CHECK(swapped[0].at("mode") == "JFP");
     CHECK(swapped[0].at("baseline") == "run-0002");
     CHECK(std::stod(swapped[0].at("decrease_rate_pct")) ==
           Approx(100.0 * (aloneFc - jfpFc) / aloneFc).epsilon(1e-12));
+
+    // A move stopped half-way leaves a run staged: the next resume takes it from there.
+    fs::create_directories(dir / "out" / "runs" / ".renumbered-0");
+    fs::rename(dir / "out" / "runs" / "run-0002", dir / "out" / "runs" / ".renumbered-0" / "1");
+    REQUIRE(shell(sweep + " --resume") == 0);
+    CHECK(fs::last_write_time(dir / "out" / "runs" / "run-0002" / "summary.json") == aloneWritten);
+    CHECK(!fs::exists(dir / "out" / "runs" / ".renumbered-0"));
 
     // Jets without a pick-alone run of their scene get one added, shared by equal scenes.
     writeFile(dir / "jets.toml",
