@@ -26,6 +26,7 @@ struct LadderRun {
     std::string level;             ///< the preset
     std::vector<std::string> sets; ///< the user's overrides, the repeat's depth, jet.mode=none for a twin
     std::string sceneText;         ///< base scene and overrides, resolved, without the preset
+    std::string resolvedText;      ///< its scene.resolved.toml: the scene with the preset
 };
 
 /// What converge compares between levels: each taken from one run's summary, or (the decrease
@@ -141,6 +142,7 @@ int convergeCommand(const ConvergeOptions& opt) {
                     SceneDesc scene = resolveScene(base, r.sets, level);
                     validateScene(scene, origin);
                     r.sceneText = sceneToToml(resolveScene(base, r.sets, ""), false);
+                    r.resolvedText = resolvedSceneText(scene);
                     runs.push_back(std::move(r));
                 }
         }
@@ -166,7 +168,7 @@ int convergeCommand(const ConvergeOptions& opt) {
                                 " of a converge ladder: scene and overrides, resolved (the "
                                 "preset goes on the command line).\n" +
                                 r.sceneText);
-            if (opt.resume && runCompleted(out + "/runs/" + r.name)) continue;
+            if (opt.resume && completedOnScene(out + "/runs/" + r.name, r.resolvedText)) continue;
             std::vector<std::string> args = {exe, "run", root + "/scenes/" + r.name + ".toml", "--fidelity",
                                              r.level};
             for (const std::string& s : r.sets) args.insert(args.end(), {"--set", s});

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <spawn.h>
+#include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -106,6 +107,14 @@ bool summaryCompleted(const json& summary) {
 
 bool runCompleted(const std::string& dir) {
     return summaryCompleted(readSummary(dir + "/summary.json"));
+}
+
+bool completedOnScene(const std::string& dir, const std::string& resolvedText) {
+    if (!runCompleted(dir)) return false;
+    std::ifstream in(dir + "/scene.resolved.toml", std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return in && text.str() == resolvedText;
 }
 
 bool checkProcessCounts(const std::string& command, int jobs, int threads) {

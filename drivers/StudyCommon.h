@@ -41,6 +41,10 @@ bool summaryCompleted(const json& summary);
 /// True when DIR/summary.json says completed.
 bool runCompleted(const std::string& dir);
 
+/// True when the run in DIR completed on the scene it would run now: its scene.resolved.toml is
+/// `resolvedText` (what --resume keeps; a run whose scene has changed since runs again).
+bool completedOnScene(const std::string& dir, const std::string& resolvedText);
+
 /// Checks --jobs (1..256) and --threads (0..1024, 0 = all); prints the message, prefixed by
 /// `command`, and returns false when one is out of range.
 bool checkProcessCounts(const std::string& command, int jobs, int threads);

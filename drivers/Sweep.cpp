@@ -34,16 +34,6 @@ struct SweepRun {
     std::string resolvedText;        ///< its scene.resolved.toml: the scene with the preset
 };
 
-/// A run that completed on the scene it would run now: --resume keeps it. A run folder whose
-/// scene.resolved.toml differs (the sweep file, its base scene or the preset changed since) is
-/// run again.
-bool sceneAsPlanned(const std::string& dir, const SweepRun& r) {
-    std::ifstream in(dir + "/scene.resolved.toml", std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return in && text.str() == r.resolvedText;
-}
-
 /// --resume after the sweep's runs were renumbered (a value added to a list, a list reordered, more
 /// repeats): a completed run folder whose scene the sweep now plans under another name moves to
 /// that name, with its log, instead of being run again; its manifest keeps the command line it ran
@@ -61,7 +51,7 @@ std::vector<std::pair<std::string, std::string>> moveRenumberedRuns(const std::s
     std::set<std::string> kept;
     for (size_t k = 0; k < runs.size(); ++k) {
         const std::string d = (dir / runs[k].name).string();
-        inPlace[k] = runCompleted(d) && sceneAsPlanned(d, runs[k]);
+        inPlace[k] = completedOnScene(d, runs[k].resolvedText);
         if (inPlace[k]) kept.insert(runs[k].name);
     }
     // The completed folders not kept in place and those a stopped move left staged, by scene (the
@@ -350,7 +340,7 @@ int sweepCommand(const SweepOptions& opt) {
     for (size_t k = 0; k < runs.size(); ++k) {
         const std::string dir = out + "/runs/" + runs[k].name;
         if (opt.resume && runCompleted(dir)) {
-            if (sceneAsPlanned(dir, runs[k])) continue;
+            if (completedOnScene(dir, runs[k].resolvedText)) continue;
             if (!opt.quiet)
                 std::cout << runs[k].name
                           << ": completed on another scene (the sweep changed since); run again\n";

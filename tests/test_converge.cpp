@@ -100,6 +100,13 @@ TEST_CASE("jetpick converge: levels, repeats, pick-alone twins, errors against t
     CHECK(fs::last_write_time(out / "runs" / "fast-r2" / "summary.json") == written);
     CHECK(fs::exists(out / "runs" / "coarse-r1" / "summary.json"));
     CHECK(readCsv(out / "converge.csv").size() == 2);
+
+    // --resume runs again a run that completed on another scene (as if the scene had changed).
+    std::ofstream(out / "runs" / "fast-r2" / "scene.resolved.toml", std::ios::app) << "# changed\n";
+    const auto aloneWritten = fs::last_write_time(out / "runs" / "fast-r2-alone" / "summary.json");
+    REQUIRE(shell(cmd + " --resume") == 0);
+    CHECK(fs::last_write_time(out / "runs" / "fast-r2" / "summary.json") != written);
+    CHECK(fs::last_write_time(out / "runs" / "fast-r2-alone" / "summary.json") == aloneWritten);
 }
 
 TEST_CASE("jetpick converge: bad input stops with exit code 2 and writes nothing", "[converge][cli]") {
