@@ -109,12 +109,16 @@ bool runCompleted(const std::string& dir) {
     return summaryCompleted(readSummary(dir + "/summary.json"));
 }
 
-bool completedOnScene(const std::string& dir, const std::string& resolvedText) {
-    if (!runCompleted(dir)) return false;
+std::optional<std::string> resolvedSceneIn(const std::string& dir) {
     std::ifstream in(dir + "/scene.resolved.toml", std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
-    return in && text.str() == resolvedText;
+    if (!in) return std::nullopt;
+    return text.str();
+}
+
+bool completedOnScene(const std::string& dir, const std::string& resolvedText) {
+    return runCompleted(dir) && resolvedSceneIn(dir) == resolvedText;
 }
 
 bool checkProcessCounts(const std::string& command, int jobs, int threads) {

@@ -6,6 +6,7 @@
 #include "sim/SceneDesc.h"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,9 @@ bool summaryCompleted(const json& summary);
 
 /// True when DIR/summary.json says completed.
 bool runCompleted(const std::string& dir);
+
+/// The text of DIR/scene.resolved.toml (the scene a run in DIR ran on); none when it cannot be read.
+std::optional<std::string> resolvedSceneIn(const std::string& dir);
 
 /// True when the run in DIR completed on the scene it would run now: its scene.resolved.toml is
 /// `resolvedText` (what --resume keeps; a run whose scene has changed since runs again).

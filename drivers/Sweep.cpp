@@ -71,10 +71,8 @@ std::vector<std::pair<std::string, std::string>> moveRenumberedRuns(const std::s
     std::map<std::string, fs::path> byScene;
     for (const fs::path& folder : folders) {
         if (!runCompleted(folder.string())) continue;
-        std::ifstream in(folder / "scene.resolved.toml", std::ios::binary);
-        std::ostringstream text;
-        text << in.rdbuf();
-        if (in) byScene.emplace(text.str(), folder);
+        if (const std::optional<std::string> scene = resolvedSceneIn(folder.string()))
+            byScene.emplace(*scene, folder);
     }
     std::vector<std::pair<fs::path, std::string>> moves;
     for (size_t k = 0; k < runs.size(); ++k) {
