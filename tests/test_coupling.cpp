@@ -133,6 +133,70 @@ TEST_CASE("a support longer than a cell: the wall reaches into the cells below t
           }));
 }
 
+TEST_CASE("a rock eroded at random: the wall is every point of a live cell within reach of a dead one",
+          "[coupling]") {
+    // Oracle: for each live cell, each sub-lattice point's Euclidean distance to the nearest cell
+    // that is eroded or outside the block, over a cube of cells around it; no masks, no box.
+    const double h = 1e-3;
+    const int nx = 9, ny = 7, nz = 6;
+    std::mt19937 rng(7);
+    for (const double reach : {0.45e-3, 1.3e-3}) { // one layer of neighbours (masks), then two
+        auto rock = block(nx, ny, nz, h);
+        // A third of the cells eroded: single cells inside the rock whose only dead neighbours
+        // are diagonal ones are common, and edges and corners of every kind.
+        std::bernoulli_distribution erode(0.3);
+        for (size_t e = 0; e < rock->numCells; ++e)
+            if (erode(rng)) rock->status[e] = uint8_t(CellStatus::Eroded);
+        const double dx = 0.25e-3;
+        RockWall rw(dx, reach);
+        sph::WallParticles wall;
+        rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
+
+        const auto liveAt = [&](int i, int j, int k) {
+            if (i < 0 || j < 0 || k < -nz || i >= nx || j >= ny || k >= 0) return false;
+            return rock->status[rock->index->cellIndex({i, j, k})] == uint8_t(CellStatus::Active);
+        };
+        const int n = int(std::lround(h / dx)), span = int(std::ceil(reach / h));
+        std::map<uint32_t, size_t> expected; // points per owning cell
+        size_t total = 0;
+        for (int i = 0; i < nx; ++i)
+            for (int j = 0; j < ny; ++j)
+                for (int k = -nz; k < 0; ++k) {
+                    if (!liveAt(i, j, k)) continue;
+                    size_t count = 0;
+                    for (int a = 0; a < n; ++a)
+                        for (int b = 0; b < n; ++b)
+                            for (int q = 0; q < n; ++q) {
+                                const double p[3] = {(i + (a + 0.5) / n) * h, (j + (b + 0.5) / n) * h,
+                                                     (k + (q + 0.5) / n) * h};
+                                double best = 1e300;
+                                for (int u = i - span; u <= i + span; ++u)
+                                    for (int v = j - span; v <= j + span; ++v)
+                                        for (int w = k - span; w <= k + span; ++w) {
+                                            if (liveAt(u, v, w)) continue;
+                                            const double lo[3] = {u * h, v * h, w * h};
+                                            double d2 = 0;
+                                            for (int c = 0; c < 3; ++c) {
+                                                const double g =
+                                                    std::max({0.0, lo[c] - p[c], p[c] - lo[c] - h});
+                                                d2 += g * g;
+                                            }
+                                            best = std::min(best, d2);
+                                        }
+                                count += best <= reach * reach;
+                            }
+                    if (count) expected[rock->index->cellIndex({i, j, k})] = count;
+                    total += count;
+                }
+        std::map<uint32_t, size_t> got;
+        for (size_t p = 0; p < wall.size(); ++p) ++got[wall.owner[p]];
+        INFO("reach " << reach * 1e3 << " mm");
+        CHECK(wall.size() == total);
+        CHECK(got == expected);
+        CHECK(rw.cells() == expected.size());
+    }
+}
+
 TEST_CASE("the water's force goes to the cells' nodes in equal parts and adds up", "[coupling]") {
     // A column of water at 100 m/s on a small block, one water step: the loads carry its force.
     SceneDesc s;

@@ -49,6 +49,37 @@ void pointsNearDead(const std::vector<std::array<int, 3>>& dead, int n, double h
             }
 }
 
+/// 1 where a cell of the dense box `live` (dims, k fastest) has a cell that is not live within one
+/// cell along every axis (one of its 26 neighbours or itself), 0 elsewhere; cells past the box's
+/// faces count as live. The dead cells dilated by one along k, then j, then i.
+std::vector<uint8_t> nearDead(const std::vector<uint8_t>& live, const std::array<int, 3>& dims) {
+    const size_t ni = size_t(dims[0]), nj = size_t(dims[1]), nk = size_t(dims[2]);
+    std::vector<uint8_t> a(live.size()), b(live.size());
+    // Along k, dead from live.
+    for (size_t r = 0; r < ni * nj; ++r) {
+        const uint8_t* in = live.data() + r * nk;
+        uint8_t* out = b.data() + r * nk;
+        for (size_t k = 0; k < nk; ++k)
+            out[k] = uint8_t((in[k] == 0) | (k > 0 && in[k - 1] == 0) | (k + 1 < nk && in[k + 1] == 0));
+    }
+    // Along j, then along i: whole rows of k at a time.
+    const auto dilate = [&](const std::vector<uint8_t>& from, std::vector<uint8_t>& to, size_t n,
+                            size_t stride, size_t outer) {
+        for (size_t o = 0; o < outer; ++o)
+            for (size_t m = 0; m < n; ++m) {
+                const size_t row = (o * n + m) * stride;
+                const uint8_t* mid = from.data() + row;
+                const uint8_t* lo = m > 0 ? mid - stride : mid;
+                const uint8_t* hi = m + 1 < n ? mid + stride : mid;
+                uint8_t* out = to.data() + row;
+                for (size_t c = 0; c < stride; ++c) out[c] = uint8_t(mid[c] | lo[c] | hi[c]);
+            }
+    };
+    dilate(b, a, nj, nk, ni);
+    dilate(a, b, ni, nj * nk, 1);
+    return b;
+}
+
 } // namespace
 
 void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallParticles& wall) {
@@ -125,12 +156,20 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
                 if (a || b || q) around.push_back({a, b, q});
     std::vector<uint32_t> mask(candidates.size(), 0);
     std::vector<std::vector<uint32_t>> points(masked ? 0 : candidates.size());
+    // The candidates with no dead cell among their neighbours (most of them: the rock inside its
+    // surface) are found by one dilation of the dead cells over the box, not by 26 lookups each.
+    // A candidate's neighbours lie inside the box (it is `layers` wider than the candidates).
+    const std::vector<uint8_t> nearAny = masked ? nearDead(liveBox, dims) : std::vector<uint8_t>{};
 #pragma omp parallel
     {
         std::vector<std::array<int, 3>> dead;
 #pragma omp for schedule(dynamic, 64)
         for (size_t k = 0; k < candidates.size(); ++k) {
             const Ijk& c = rock.topology.cellIjk[candidates[k]];
+            if (masked) {
+                size_t at = 0;
+                if (boxIndex(c, at) && !nearAny[at]) continue; // mask[k] stays 0
+            }
             dead.clear();
             uint32_t bits = 0;
             for (size_t b = 0; b < around.size(); ++b) {
