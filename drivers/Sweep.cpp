@@ -338,7 +338,7 @@ int sweepCommand(const SweepOptions& opt) {
     for (size_t k = 0; k < runs.size(); ++k) {
         const std::string dir = out + "/runs/" + runs[k].name;
         if (opt.resume && runCompleted(dir)) {
-            if (completedOnScene(dir, runs[k].resolvedText)) continue;
+            if (resolvedSceneIn(dir) == runs[k].resolvedText) continue; // completed on this scene
             if (!opt.quiet)
                 std::cout << runs[k].name
                           << ": completed on another scene (the sweep changed since); run again\n";
