@@ -28,6 +28,13 @@ constexpr double kCollapsedStep = 1e-3;
 /// from the aim point has settled into a film: it is removed.
 constexpr double kSettledSpeed = 0.02;
 constexpr double kSettledDistance = 4e-3;
+/// Water packed tighter than this (sph::WcsphFluid::packing(): its neighbours' volumes fill more
+/// than this share of the space around it) has been pushed together by the walls' stops, the carry
+/// and the pick's push, none of which the continuity equation sees: water in a closing gap that
+/// the particles cannot resolve. It is thinned to one particle per kThinning spacings and the rest
+/// removed, as squeezed out of the gap.
+constexpr double kMaxPacking = 2.0;
+constexpr double kThinning = 0.8;
 
 } // namespace
 
@@ -231,6 +238,8 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
             mNozzle->throttle(mBackPressure);
             mSpeedTime += mNozzle->speed() * dt;
             mFluid->advance(dt);
+            mRemovedOverpacked +=
+                mFluid->removeOverpacked(kMaxPacking, kThinning * mScene.water.particleSpacing);
             mWall.accumulate(*mFluid, dt);
             mPickWall.accumulate(*mFluid, pickFirst, dt);
             mEmitted += mNozzle->emit(*mFluid, dt, pickVelocity);

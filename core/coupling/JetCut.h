@@ -82,6 +82,10 @@ class JetCut {
     size_t removedSettled() const { return mRemovedSettled; }
     /// Particles removed because the pick's push put them in the rock: caught between the two.
     size_t removedSqueezed() const { return mRemovedSqueezed; }
+    /// Particles removed because the water around them was packed tighter than resolved water can
+    /// be (sph::WcsphFluid::removeOverpacked()): pushed together in a closing gap by the stops,
+    /// the carry and the pick's push.
+    size_t removedOverpacked() const { return mRemovedOverpacked; }
     /// Particles removed because they were compressed far beyond any impact of this jet (denser
     /// than behind a shock at four times the free jet's speed, compressedDensity()): water
     /// trapped in a closing gap the cells cannot resolve, on its way to the Grueneisen form's pole
@@ -132,7 +136,8 @@ class JetCut {
     double mWallTipX = -1e30;
     double mParticleSteps = 0;
     size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mRemovedOutside = 0,
-           mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0, mRemovedSqueezed = 0, mRemovedCompressed = 0;
+           mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0, mRemovedSqueezed = 0, mRemovedCompressed = 0,
+           mRemovedOverpacked = 0;
     double mCompressedDensity = 0, mDensityMax = 0;
     std::vector<uint8_t> mFlags;   ///< scratch: particles to remove
     std::vector<uint32_t> mPushed; ///< scratch: the particles the pick pushed in this step

@@ -96,6 +96,7 @@ struct NeighboursF {
 /// without the kernel's gradScale (the sums times gradScale are the sums with F).
 struct SumsF {
     VecP drho{}, diffusion{}, de{};
+    VecP packing{};        ///< sum_j V_j W_ij / norm, the water pairs' only (WcsphFluid::packing())
     VecD fx{}, fy{}, fz{}; ///< sum_j coef_ij x_ij, the negated accelerations over m gradScale
     /// The wall pairs' density and energy rates, summed in double as well: the wall particles in
     /// reach, and with them the lanes their terms fall into, change with the walls' culling, and
@@ -122,7 +123,8 @@ template <KernelKind K, bool Masked, bool Viscous, bool Quadratic>
     const T r2 = dx * dx + dy * dy + dz * dz;
     // Lanes outside the support contribute nothing: skip a chunk that has none inside.
     if (!pairlanes::anyLess(r2, k.support2)) return;
-    T f = kernel.gradientShapeAt<K>(T(pairlanes::vsqrt(r2) * k.invH)); // the self pair: x_ij = 0
+    const T q = pairlanes::vsqrt(r2) * k.invH;
+    T f = kernel.gradientShapeAt<K>(q); // the self pair: x_ij = 0
     if constexpr (Masked) {
         f = pairlanes::firstLanes(f, int(end - j));
     } else {
@@ -137,7 +139,12 @@ template <KernelKind K, bool Masked, bool Viscous, bool Quadratic>
         pairlanes::addWidened(sum.drhoWide, T(vdotx * f));
     T coef = s.pr + pairlanes::load(n.pr + j);
     if constexpr (Viscous) {
-        sum.diffusion += pairlanes::load(n.vol + j) * (pairlanes::load(n.rho + j) - s.rho) * f;
+        // The self pair's lane counts here (W(0) V_i): packing is the SPH sum of the volumes.
+        T value = kernel.valueShapeAt<K>(q);
+        if constexpr (Masked) value = pairlanes::firstLanes(value, int(end - j));
+        const T vol = pairlanes::load(n.vol + j);
+        sum.packing += vol * value;
+        sum.diffusion += vol * (pairlanes::load(n.rho + j) - s.rho) * f;
         const T mu = k.h * vdotx / (r2 + k.eta2);
         // Pi = (-alpha cbar mu + beta mu^2) <1/rho>, with cbar and <1/rho> the means of the pair's
         // sound speeds and 1/rho (the halves are in the gathered arrays).
@@ -357,7 +364,8 @@ void WcsphFluid::computeRates() {
     const NeighboursF walls{wg.x.data(), wg.y.data(), wg.z.data(),  wg.vx.data(), wg.vy.data(), wg.vz.data(),
                             nullptr,     nullptr,     wg.pr.data(), nullptr,      nullptr};
 
-    for (std::vector<double>* r : {&mAx, &mAy, &mAz, &mDrho, &mDe}) r->resize(n); // each written below
+    for (std::vector<double>* r : {&mAx, &mAy, &mAz, &mDrho, &mDe, &mPacking})
+        r->resize(n); // each written below
 
     // Loop over the water: each particle sums its water pairs and its wall pairs.
     const double diffusionScale = 2.0 * mParams.delta * h * eos.c, mg = mMass * mKernel.gradScale;
@@ -391,11 +399,41 @@ void WcsphFluid::computeRates() {
         mAy[i] = -mg * (lanes::sum(v.fy) + lanes::sum(vw.fy));
         mAz[i] = -mg * (lanes::sum(v.fz) + lanes::sum(vw.fz));
         mDe[i] = mg * (0.5 * pairlanes::sum(v.de) + lanes::sum(vw.deWide));
+        mPacking[i] = mKernel.norm * pairlanes::sum(v.packing);
     }
 
     pairs += wallPairs;
     mPairs = pairs;
     if (!eos.needsEnergy()) std::fill(mDe.begin(), mDe.end(), 0.0);
+}
+
+size_t WcsphFluid::removeOverpacked(double maxPacking, double minDistance) {
+    ParticleSet& p = mParticles;
+    const size_t n = std::min(p.size(), mPacking.size());
+    std::vector<uint8_t>& over = mOverpacked;
+    over.assign(p.size(), 0);
+    size_t any = 0;
+    for (size_t i = 0; i < n; ++i) {
+        over[i] = mPacking[i] > maxPacking;
+        any += over[i];
+    }
+    if (any < 2) return 0;
+    // The particles are still in the cells of the last rates, moved by one step since (a few
+    // per cent of the support), so the neighbour ranges of the rates hold every pair closer than
+    // minDistance (well inside the support).
+    const double d2 = minDistance * minDistance;
+    const std::vector<uint32_t>& cell = mCells.sortedCell();
+    std::vector<uint8_t> remove(p.size(), 0);
+    for (size_t i = 0; i < n; ++i) {
+        if (!over[i] || remove[i]) continue;
+        for (const auto& range : mCells.neighbourRanges(cell[i]))
+            for (uint32_t j = range[0]; j < range[1]; ++j) {
+                if (j == i || !over[j] || remove[j]) continue;
+                const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+                remove[j] = dx * dx + dy * dy + dz * dz < d2;
+            }
+    }
+    return p.eraseFlagged(remove);
 }
 
 size_t WcsphFluid::removeOutside(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {

@@ -176,6 +176,17 @@ class WcsphFluid {
     const std::vector<double>& densityRate() const { return mDrho; }
     const std::vector<double>& energyRate() const { return mDe; }
     const std::vector<double>& pressure() const { return mPressure; } ///< Pa, of the last rates
+    /// The particles' packing of the last rates: sum_j (m / rho_j) W_ij over the water, self
+    /// included, the share of the space around i that its neighbours' volumes fill. About 1 in
+    /// resolved water at any compression, below 1 at a free surface or a wall; well above 1
+    /// where the water has been pushed together without the continuity equation seeing it.
+    const std::vector<double>& packing() const { return mPacking; }
+
+    /// Thins over-packed water: of the particles whose packing() exceeded `maxPacking` at the
+    /// last rates, each one, in the cell order of those rates, removes the others of them closer
+    /// than `minDistance` (m) that it meets before they are removed. Call after advance() and
+    /// before particles are added. Returns how many were removed.
+    size_t removeOverpacked(double maxPacking, double minDistance);
 
     /// Force of the water on each wall particle (N) and its pressure (Pa), in the wall's order;
     /// zero for wall particles out of the water's reach. The forces include the stops of the
@@ -250,11 +261,12 @@ class WcsphFluid {
     double mDrift = 0, mCullMargin = 0, mWallSpeed = 0;
     CellList mWallCells;
     std::vector<double> mWallFx, mWallFy, mWallFz, mWallP;
-    std::vector<double> mPressure, mAx, mAy, mAz, mDrho, mDe;
+    std::vector<double> mPressure, mAx, mAy, mAz, mDrho, mDe, mPacking;
     double mMaxSound = 0;
     size_t mPairs = 0;
     SolidTest mSolid;
-    std::vector<uint8_t> mEntered; ///< of the last advance(): particles that would have entered a solid
+    std::vector<uint8_t> mEntered;    ///< of the last advance(): particles that would have entered a solid
+    std::vector<uint8_t> mOverpacked; ///< scratch of removeOverpacked()
     // Scratch of the stops in advance(): the particles, their wall particles, their velocity changes.
     std::vector<uint32_t> mStopList, mStopWall;
     std::vector<double> mStopDv;
