@@ -433,6 +433,11 @@ size_t WcsphFluid::removeOverpacked(double maxPacking, double minDistance) {
                 remove[j] = dx * dx + dy * dy + dz * dz < d2;
             }
     }
+    // The packing follows the particles it stays with.
+    size_t kept = 0;
+    for (size_t i = 0; i < n; ++i)
+        if (!remove[i]) mPacking[kept++] = mPacking[i];
+    mPacking.resize(kept);
     return p.eraseFlagged(remove);
 }
 
