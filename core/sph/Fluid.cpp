@@ -410,20 +410,17 @@ void WcsphFluid::computeRates() {
 size_t WcsphFluid::removeOverpacked(double maxPacking, double minDistance) {
     ParticleSet& p = mParticles;
     const size_t n = std::min(p.size(), mPacking.size());
-    std::vector<uint8_t>& over = mOverpacked;
-    over.assign(p.size(), 0);
-    size_t any = 0;
-    for (size_t i = 0; i < n; ++i) {
-        over[i] = mPacking[i] > maxPacking;
-        any += over[i];
-    }
+    // Most steps have none: count before allocating anything.
+    const size_t any = size_t(std::count_if(mPacking.begin(), mPacking.begin() + std::ptrdiff_t(n),
+                                            [maxPacking](double v) { return v > maxPacking; }));
     if (any < 2) return 0;
+    std::vector<uint8_t> over(n), remove(p.size(), 0);
+    for (size_t i = 0; i < n; ++i) over[i] = mPacking[i] > maxPacking;
     // The particles are still in the cells of the last rates, moved by one step since (a few
     // per cent of the support), so the neighbour ranges of the rates hold every pair closer than
     // minDistance (well inside the support).
     const double d2 = minDistance * minDistance;
     const std::vector<uint32_t>& cell = mCells.sortedCell();
-    std::vector<uint8_t> remove(p.size(), 0);
     for (size_t i = 0; i < n; ++i) {
         if (!over[i] || remove[i]) continue;
         for (const auto& range : mCells.neighbourRanges(cell[i]))

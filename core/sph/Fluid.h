@@ -265,8 +265,7 @@ class WcsphFluid {
     double mMaxSound = 0;
     size_t mPairs = 0;
     SolidTest mSolid;
-    std::vector<uint8_t> mEntered;    ///< of the last advance(): particles that would have entered a solid
-    std::vector<uint8_t> mOverpacked; ///< scratch of removeOverpacked()
+    std::vector<uint8_t> mEntered; ///< of the last advance(): particles that would have entered a solid
     // Scratch of the stops in advance(): the particles, their wall particles, their velocity changes.
     std::vector<uint32_t> mStopList, mStopWall;
     std::vector<double> mStopDv;
