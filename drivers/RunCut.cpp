@@ -279,6 +279,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
             {"particles_removed_squeezed", jet->removedSqueezed()},
             {"particles_removed_compressed", jet->removedCompressed()},
             {"particles_removed_overpacked", jet->removedOverpacked()},
+            {"particles_removed_escaped", jet->removedEscaped()},
             {"compressed_density_kg_per_m3", jet->compressedDensity()},
             {"density_max_kg_per_m3", jet->densityMax()},
             {"wall_particles_final", jet->wallParticles()},

@@ -721,3 +721,86 @@ TEST_CASE("pore pressure is capped: a source above the cap takes the cap", "[cou
     for (const WetCell& w : pore.loaded()) CHECK(w.pressure == 60e6);
     CHECK(pore.maxEffective() == 60e6);
 }
+
+TEST_CASE("escaped spray: only water that rises clear of the rock on a path that misses the pick",
+          "[coupling][jet][escape]") {
+    // Particles all over a JFP region at random velocities; the test's flags against the rule
+    // evaluated directly, and every flagged path marched through the region against the pick's
+    // own surface: no flagged particle can come within the margin of the pick, and none is in the
+    // nozzle's buffer, under the clearance, or under pressure.
+    SceneDesc scene;
+    scene.jet.mode = "JFP";
+    scene.jet.distance = 5e-3;
+    const JetLayout layout = jetLayout(scene);
+    const PickGeometry pick(pickShapeFromScene(scene.pick));
+    const sph::FluidParams fp = sph::fluidParamsFromScene(scene.water);
+    const Vec3 tip{0.02, 0.0, -5e-3}, pickVelocity{10.0, 0.0, 0.0};
+    sph::NozzleDesc nd;
+    nd.exit = {tip[0] + layout.exit[0], tip[1] + layout.exit[1], tip[2] + layout.exit[2]};
+    nd.axis = layout.direction;
+    nd.radius = layout.radius;
+    nd.speed = layout.speed;
+    const sph::Nozzle nozzle(nd, scene.water.particleSpacing);
+
+    EscapeTest t;
+    t.tip = tip;
+    t.pickVelocity = pickVelocity;
+    t.region = jetWaterRegion(layout, 5e-3);
+    t.margin = 0.7e-3;
+    t.clear = 0.2e-3 + t.margin;
+    t.rise = 0.02 * layout.speed;
+    t.pressure = 0.01 * 0.5 * fp.eos.rho0 * layout.speed * layout.speed;
+    t.pick = &pick;
+    t.eos = &fp.eos;
+    t.nozzle = &nozzle;
+
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> unit(0.0, 1.0), dir(-1.0, 1.0);
+    sph::ParticleSet p;
+    for (int n = 0; n < 4000; ++n) {
+        Vec3 rel;
+        for (size_t a = 0; a < 3; ++a)
+            rel[a] = t.region.lo[a] + unit(rng) * (t.region.hi[a] - t.region.lo[a]);
+        if (n % 10 == 0) // some in the buffer, moving up
+            rel = {layout.exit[0], layout.exit[1], layout.exit[2] + 0.3e-3};
+        const double speed = 400.0 * unit(rng);
+        // a tenth compressed to about 3 MPa, the rest at 0.997 to 1.0003 rho0
+        const double rho = n % 10 == 5 ? 1001.1 : 1000.0 * (0.997 + 0.0033 * unit(rng));
+        p.append(tip[0] + rel[0], tip[1] + rel[1], tip[2] + rel[2], speed * dir(rng), speed * dir(rng),
+                 speed * dir(rng), rho, 0.0);
+    }
+    std::vector<uint8_t> flags;
+    const size_t count = escapedSpray(p, t, flags);
+    REQUIRE(flags.size() == p.size());
+    size_t flagged = 0, candidates = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        flagged += flags[i];
+        const Vec3 u{p.vx[i] - pickVelocity[0], p.vy[i] - pickVelocity[1], p.vz[i] - pickVelocity[2]};
+        const bool rule = p.z[i] > t.clear && u[2] > t.rise && fp.eos.pressure(p.rho[i], 0.0) < t.pressure &&
+                          !nozzle.inBuffer(p.x[i], p.y[i], p.z[i]);
+        candidates += rule;
+        if (!rule) {
+            CHECK_FALSE(flags[i]);
+            continue;
+        }
+        // March the path in the pick's frame to the region's edge: the pick's distance.
+        Vec3 q{p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]};
+        const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), ds = 0.02e-3 / speed;
+        double nearest = 1.0;
+        Vec3 normal;
+        while (t.region.contains(q)) {
+            nearest = std::min(nearest, pick.signedDistance(q, {0, 0, 0}, normal));
+            for (size_t a = 0; a < 3; ++a) q[a] += u[a] * ds;
+        }
+        INFO("particle " << i << " at (" << p.x[i] - tip[0] << ", " << p.y[i] - tip[1] << ", "
+                         << p.z[i] - tip[2] << ") from the tip: nearest the pick " << nearest * 1e3 << " mm");
+        if (flags[i]) CHECK(nearest > t.margin);
+        // A path that comes within the margin of the pick itself is never flagged (the converse,
+        // a flag for every path clear of the pick, is not asked: the test bounds the pick by a cone).
+        if (nearest <= t.margin) CHECK_FALSE(flags[i]);
+    }
+    CHECK(count == flagged);
+    // The rule leaves some candidates for the pick and removes most of the rest.
+    CHECK(flagged > 100);
+    CHECK(flagged < candidates);
+}

@@ -205,7 +205,8 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     // Every particle made is live or was removed.
     const JetCut& j = *cut.jet();
     CHECK(j.emitted() == j.fluid().particles().size() + j.removedOutside() + j.removedSettled() +
-                             j.removedSqueezed() + j.removedCompressed());
+                             j.removedSqueezed() + j.removedCompressed() + j.removedOverpacked() +
+                             j.removedEscaped());
     // The compression far beyond any impact of the jet: on the Hugoniot, the EOS at that density
     // and the shock's energy gives rho0 Us up with up four times the free jet's speed.
     {
@@ -272,7 +273,8 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
         CHECK(q.removedCompressed() == 3);
         CHECK(q.densityMax() > rho);
         CHECK(q.emitted() == q.fluid().particles().size() + q.removedOutside() + q.removedSettled() +
-                                 q.removedSqueezed() + q.removedCompressed());
+                                 q.removedSqueezed() + q.removedCompressed() + q.removedOverpacked() +
+                                 q.removedEscaped());
         for (int s = 0; s < 20; ++s) pressed.step();
         CHECK(q.removedCompressed() == 3);
     }

@@ -165,3 +165,71 @@ TEST_CASE("pick box below a height contains the clipped surface", "[pick]") {
         }
     }
 }
+
+namespace {
+/// Oracle for the grown bounding cone: the largest of (q . a) - |q| cos(alpha) along the segment, q
+/// from the grown cone's apex (positive inside, negative outside); the function is concave along
+/// a line (linear minus a norm), so a golden-section search finds its maximum.
+double coneDepthMax(const PickGeometry& g, const Vec3& p, const Vec3& u, double sMax, double margin) {
+    const auto& v = g.profile();
+    // The carbide cone's line through the nose-cone tangent point meets the axis at its apex; growing
+    // the cone by `margin` moves the apex back by margin / sin(alpha).
+    const double tApex = v[0].t - v[0].rho / std::tan(kAlpha) - margin / std::sin(kAlpha);
+    const Vec3 a = g.axis(), c = g.centreFromTip();
+    const Vec3 apex = {c[0] + tApex * a[0], c[1] + tApex * a[1], c[2] + tApex * a[2]};
+    auto depth = [&](double s) {
+        const Vec3 q = {p[0] + u[0] * s - apex[0], p[1] + u[1] * s - apex[1], p[2] + u[2] * s - apex[2]};
+        return q[0] * a[0] + q[1] * a[1] + q[2] * a[2] -
+               std::cos(kAlpha) * std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    };
+    double lo = 0, hi = sMax;
+    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+    for (int it = 0; it < 200; ++it) {
+        const double m1 = hi - r * (hi - lo), m2 = lo + r * (hi - lo);
+        (depth(m1) < depth(m2) ? lo : hi) = depth(m1) < depth(m2) ? m1 : m2;
+    }
+    return std::max({depth(0.0), depth(sMax), depth(0.5 * (lo + hi))});
+}
+} // namespace
+
+TEST_CASE("a segment's reach of the pick: exact for the bounding cone, never missing the pick", "[pick]") {
+    const PickGeometry g = defaultPick();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> pos(-20 * mm, 20 * mm), dir(-1.0, 1.0), len(0.0, 30 * mm);
+    size_t reach = 0, miss = 0, hitsPick = 0;
+    for (int n = 0; n < 3000; ++n) {
+        const double margin = n % 2 ? 0.5 * mm : 0.0;
+        const Vec3 p = {pos(rng), pos(rng), pos(rng)};
+        Vec3 u = {dir(rng), dir(rng), dir(rng)};
+        const double s = len(rng);
+        const bool got = g.segmentMayReach(p, u, s, margin);
+        (got ? reach : miss)++;
+        const double depth = coneDepthMax(g, p, u, s, margin);
+        INFO("segment " << n << " from (" << p[0] / mm << ", " << p[1] / mm << ", " << p[2] / mm
+                        << ") mm, margin " << margin / mm << " mm: deepest in the grown cone " << depth / mm
+                        << " mm");
+        if (depth > 1e-9) CHECK(got);
+        if (depth < -1e-9) CHECK_FALSE(got);
+        // The pick itself, sampled every 0.05 mm along the segment: a point within the margin of
+        // its surface means the segment reaches it.
+        bool near = false;
+        Vec3 normal;
+        for (double t = 0.0; t <= s && !near; t += 0.05 * mm)
+            near = g.signedDistance({p[0] + u[0] * t, p[1] + u[1] * t, p[2] + u[2] * t}, {0, 0, 0}, normal) <=
+                   margin;
+        hitsPick += near;
+        if (near) CHECK(got);
+    }
+    // Both answers occur, and the pick is hit often enough for its check to mean something.
+    CHECK(reach > 300);
+    CHECK(miss > 300);
+    CHECK(hitsPick > 300);
+    // By hand: rising straight up 5 mm ahead of the tip stays ahead of the rake face (5 degrees
+    // from the vertical, leaning back); running back at the tip's height meets the nose.
+    CHECK_FALSE(g.segmentMayReach({5 * mm, 0, 1 * mm}, {0, 0, 1}, 20 * mm, 0.5 * mm));
+    CHECK(g.segmentMayReach({5 * mm, 0, 1 * mm}, {-1, 0, 0}, 20 * mm, 0.5 * mm));
+    // From 1.5 mm ahead at 0.5 mm up (0.58 mm from the nose), rising: clear of the cone (its apex
+    // 1.1 mm ahead of the tip, 0.1 mm under it) with no margin, inside it with a margin of 1 mm.
+    CHECK_FALSE(g.segmentMayReach({1.5 * mm, 0, 0.5 * mm}, {0, 0, 1}, 20 * mm, 0.0));
+    CHECK(g.segmentMayReach({1.5 * mm, 0, 0.5 * mm}, {0, 0, 1}, 20 * mm, 1 * mm));
+}

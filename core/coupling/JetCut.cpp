@@ -35,6 +35,12 @@ constexpr double kSettledDistance = 4e-3;
 /// removed, as squeezed out of the gap.
 constexpr double kMaxPacking = 2.0;
 constexpr double kThinning = 0.8;
+/// Spray rising faster than this fraction of the free jet's speed, at a pressure below this
+/// fraction of the jet's stagnation pressure, cannot be turned back: the tension its neighbours
+/// can pull with (the cavitation floor, 0.1 MPa, over a spacing) slows it by a few m/s over its
+/// time in the region, and the fraction is 5-7 m/s at 25-60 MPa.
+constexpr double kEscapeRise = 0.02;
+constexpr double kEscapePressure = 0.01;
 
 } // namespace
 
@@ -100,6 +106,46 @@ void JetCut::rebuildWall(const RockModel& rock, const Vec3& tip) {
     mWall.rebuild(rock, {plus(tip, region.lo), plus(tip, region.hi)}, mFluid->wall());
     mEroded = rock.erodedCells;
     mWallTipX = tip[0];
+}
+
+size_t escapedSpray(const sph::ParticleSet& p, const EscapeTest& t, std::vector<uint8_t>& escaped) {
+    escaped.assign(p.size(), 0);
+    size_t count = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        const Vec3 u{p.vx[i] - t.pickVelocity[0], p.vy[i] - t.pickVelocity[1], p.vz[i] - t.pickVelocity[2]};
+        if (!(p.z[i] > t.clear && u[2] > t.rise)) continue;
+        if (!(t.eos->pressure(p.rho[i], p.energy[i]) < t.pressure)) continue;
+        if (t.nozzle && t.nozzle->inBuffer(p.x[i], p.y[i], p.z[i])) continue;
+        // Its straight path in the pick's frame, to where it leaves the region.
+        const Vec3 rel{p.x[i] - t.tip[0], p.y[i] - t.tip[1], p.z[i] - t.tip[2]};
+        double sMax = std::numeric_limits<double>::infinity();
+        for (size_t a = 0; a < 3; ++a) {
+            if (u[a] > 0.0) sMax = std::min(sMax, (t.region.hi[a] - rel[a]) / u[a]);
+            if (u[a] < 0.0) sMax = std::min(sMax, (t.region.lo[a] - rel[a]) / u[a]);
+        }
+        if (t.pick->segmentMayReach(rel, u, std::max(sMax, 0.0), t.margin)) continue;
+        escaped[i] = 1;
+        ++count;
+    }
+    return count;
+}
+
+void JetCut::removeEscaped(const Vec3& tip, const Vec3& pickVelocity) {
+    EscapeTest t;
+    t.tip = tip;
+    t.pickVelocity = pickVelocity;
+    t.region = waterRegion();
+    // No rock wall particle is within a support of water above `clear`, nor will be while it
+    // rises: the rock that enters the region as it moves is virgin rock, below z = 0.
+    t.margin = mFluid->kernel().support() + mScene.water.particleSpacing;
+    t.clear = mRockTop + t.margin;
+    t.rise = kEscapeRise * mLayout.speed;
+    t.pressure = kEscapePressure * 0.5 * mScene.water.density * mLayout.speed * mLayout.speed;
+    t.pick = &mPickWall.geometry();
+    t.eos = &mFluid->params().eos;
+    t.nozzle = mNozzle.get();
+    if (escapedSpray(mFluid->particles(), t, mFlags))
+        mRemovedEscaped += mFluid->particles().eraseFlagged(mFlags);
 }
 
 void JetCut::removeCompressed() {
@@ -185,6 +231,10 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         else
             mWall.follow(rock, mFluid->wall());
         mPickWall.place(mFluid->wall(), mWall.size(), tip, pickVelocity);
+        const auto& wz = mFluid->wall().z;
+        mRockTop = 0.0;
+        for (size_t w = 0; w < mWall.size(); ++w)
+            mRockTop = std::max(mRockTop, wz[w] + 0.5 * mScene.water.particleSpacing);
     }
     mRock = &rock;
     mTip = tip;
@@ -299,6 +349,7 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
         }
         if (any) mRemovedSettled += p.eraseFlagged(settled);
     }
+    removeEscaped(tip, pickVelocity);
     if (mCalls++ % 16 == 0) {
         const auto& p = mFluid->particles();
         size_t inSteel = 0;

@@ -52,6 +52,26 @@ Box jetWaterRegion(const JetLayout& layout, double depth);
 /// Half-size of the water's region around the aim point, m.
 constexpr double kJetRegion = 8e-3;
 
+/// The test for spray that cannot touch a solid again (JetCut::removedEscaped()).
+struct EscapeTest {
+    Vec3 tip{}, pickVelocity{}; ///< the pick's tip (m) and velocity (m/s)
+    Box region;                 ///< the water's region, relative to the tip
+    double clear = 0;           ///< the height (m) above which no rock is within `margin`
+    double rise = 0;            ///< the least rise speed relative to the pick, m/s
+    double pressure = 0;        ///< the most pressure, Pa
+    double margin = 0;          ///< the least distance kept from the pick's bounding cone, m
+    const PickGeometry* pick = nullptr;
+    const sph::WaterEos* eos = nullptr;
+    const sph::Nozzle* nozzle = nullptr; ///< its buffer is never spray (may be null)
+};
+
+/// Flags in `escaped` (resized to the particles) the particles that are higher than `clear`, rise
+/// faster than `rise` relative to the pick, are at a pressure below `pressure`, are not in the
+/// nozzle's buffer, and whose straight path in the pick's frame (at their velocity relative to
+/// the pick) leaves the region without coming within `margin` of the pick's bounding cone
+/// (PickGeometry::segmentMayReach()). Returns how many.
+size_t escapedSpray(const sph::ParticleSet& p, const EscapeTest& test, std::vector<uint8_t>& escaped);
+
 class JetCut {
   public:
     /// For the scene's jet (mode != "none") on a pick whose tip starts at `tip`.
@@ -86,6 +106,9 @@ class JetCut {
     /// be (sph::WcsphFluid::removeOverpacked()): pushed together in a closing gap by the stops,
     /// the carry and the pick's push.
     size_t removedOverpacked() const { return mRemovedOverpacked; }
+    /// Particles removed as spray that has left every solid for good (removeEscaped()): rising
+    /// clear of the rock, free of pressure, on a path that leaves the region clear of the pick.
+    size_t removedEscaped() const { return mRemovedEscaped; }
     /// Particles removed because they were compressed far beyond any impact of this jet (denser
     /// than behind a shock at four times the free jet's speed, compressedDensity()): water
     /// trapped in a closing gap the cells cannot resolve, on its way to the Grueneisen form's pole
@@ -116,6 +139,11 @@ class JetCut {
     void rebuildWall(const RockModel& rock, const Vec3& tip);
     /// Removes the water denser than compressedDensity() (see removedCompressed()).
     void removeCompressed();
+    /// Removes the spray that cannot touch a solid again (see removedEscaped()): escapedSpray()
+    /// with `clear` a support and a spacing over the rock's highest wall particle and the virgin
+    /// surface, the rise kEscapeRise of the free jet's speed, the pressure kEscapePressure of its
+    /// stagnation pressure, and the margin a support and a spacing.
+    void removeEscaped(const Vec3& tip, const Vec3& pickVelocity);
     /// The message of a collapsed water step: the step, the fastest particle, where it is.
     std::string collapseReport() const;
     Box waterRegion() const { return jetWaterRegion(mLayout, mScene.pick.depth); }
@@ -137,7 +165,8 @@ class JetCut {
     double mParticleSteps = 0;
     size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mRemovedOutside = 0,
            mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0, mRemovedSqueezed = 0, mRemovedCompressed = 0,
-           mRemovedOverpacked = 0;
+           mRemovedOverpacked = 0, mRemovedEscaped = 0;
+    double mRockTop = 0; ///< the highest rock wall particle's z plus half a spacing, m (at least 0)
     double mCompressedDensity = 0, mDensityMax = 0;
     std::vector<uint8_t> mFlags;   ///< scratch: particles to remove
     std::vector<uint32_t> mPushed; ///< scratch: the particles the pick pushed in this step

@@ -46,6 +46,8 @@ class PickWall {
     Where where(const Vec3& p) const;
     bool inSteel(const Vec3& p) const { return where(p) == Where::Steel; }
     bool inOutline(const Vec3& p) const { return where(p) != Where::Outside; }
+    /// The pick's solid (default-constructed walls have none).
+    const PickGeometry& geometry() const { return *mPick; }
     /// Offsets of the wall particles from the tip, m.
     const std::vector<Vec3>& offsets() const { return mOffset; }
 

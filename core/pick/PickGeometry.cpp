@@ -175,4 +175,32 @@ void PickGeometry::boxBelow(double zMax, double margin, Vec3& lo, Vec3& hi) cons
     hi[2] = std::min(hi[2], zMax + margin);
 }
 
+bool PickGeometry::segmentMayReach(const Vec3& p, const Vec3& u, double sMax, double margin) const {
+    // The bounding cone: the carbide cone's line rho = rho0 + (t - t0) tan(alpha) meets the axis at
+    // t = -R / sin(alpha) from the nose centre; grown by `margin`, its apex moves back along the axis
+    // by margin / sin(alpha) (its generators move out by margin).
+    const double alpha = mShape.coneHalfAngle * kDeg, c2 = std::cos(alpha) * std::cos(alpha);
+    const double back = (mShape.noseRadius + margin) / std::sin(alpha);
+    const Vec3& a = mAxis;
+    const Vec3 w = {p[0] + back * a[0], p[1] + back * a[1], p[2] - mShape.noseRadius + back * a[2]};
+    auto dot = [](const Vec3& x, const Vec3& y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    const double wa = dot(w, a), ua = dot(u, a), ww = dot(w, w), uu = dot(u, u), wu = dot(w, u);
+    // Inside the cone's upper nappe at s: axial part >= 0 and axial^2 >= cos^2(alpha) |q|^2 (the
+    // boundary points, where the two are equal, count as inside: a root may land either side).
+    auto inside = [&](double s) {
+        const double ax = wa + s * ua, q2 = ww + s * (2.0 * wu + s * uu);
+        return ax >= -1e-12 * std::sqrt(q2) && ax * ax >= c2 * q2 * (1.0 - 1e-9);
+    };
+    // The line meets the convex nappe in one interval: it overlaps [0, sMax] if an end of the
+    // segment is inside, or else both its ends are roots of f(s) = axial^2 - c2 |q|^2 in (0, sMax).
+    if (inside(0.0) || inside(sMax)) return true;
+    const double A = ua * ua - c2 * uu, B = 2.0 * (wa * ua - c2 * wu), C = wa * wa - c2 * ww;
+    auto test = [&](double s) { return s > 0.0 && s < sMax && inside(s); };
+    if (std::abs(A) <= 1e-12 * std::max(uu, 1e-300)) return B != 0.0 && test(-C / B);
+    const double disc = B * B - 4.0 * A * C;
+    if (disc < 0.0) return false;
+    const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+    return (q != 0.0 && (test(q / A) || test(C / q))) || (q == 0.0 && test(0.0));
+}
+
 } // namespace jetpick

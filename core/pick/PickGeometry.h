@@ -52,6 +52,12 @@ class PickGeometry {
     const Vec3& axis() const { return mAxis; }
     Vec3 centreFromTip() const { return {0.0, 0.0, mShape.noseRadius}; }
 
+    /// Whether the segment p + u s, 0 <= s <= sMax (p relative to the tip, m; u in m per unit of s)
+    /// comes within `margin` (m) of the pick. Conservative: it tests the pick's bounding cone, the
+    /// carbide cone continued to its apex (the profile is concave, so the whole solid lies inside
+    /// it), grown by `margin`. A false answer is exact: the segment stays farther than `margin`.
+    bool segmentMayReach(const Vec3& p, const Vec3& u, double sMax, double margin) const;
+
     /// Axis-aligned box, relative to the tip, of the part of the pick below height `zMax` over
     /// the tip (the part that can meet the rock), grown by `margin`.
     void boxBelow(double zMax, double margin, Vec3& lo, Vec3& hi) const;
