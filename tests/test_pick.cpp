@@ -233,3 +233,70 @@ TEST_CASE("a segment's reach of the pick: exact for the bounding cone, never mis
     CHECK_FALSE(g.segmentMayReach({1.5 * mm, 0, 0.5 * mm}, {0, 0, 1}, 20 * mm, 0.0));
     CHECK(g.segmentMayReach({1.5 * mm, 0, 0.5 * mm}, {0, 0, 1}, 20 * mm, 1 * mm));
 }
+
+namespace {
+/// Half-width of the pick's section at (x, z) (relative to the tip), or -1 outside it.
+double sectionWidth(const PickGeometry& g, double x, double z) {
+    if (!g.contains({x, 0.0, z}, {0, 0, 0})) return -1.0;
+    double in = 0.0, out = 0.1;
+    for (int it = 0; it < 50; ++it)
+        (g.contains({x, 0.5 * (in + out), z}, {0, 0, 0}) ? in : out) = 0.5 * (in + out);
+    return in;
+}
+} // namespace
+
+TEST_CASE("the pick's swept rear: where its sections stop widening the groove", "[pick]") {
+    SECTION("a single cone: the centre of its section at the top height") {
+        // No nose, one 40 degree cone long enough: a horizontal plane cuts it in an ellipse whose
+        // ends lie on the generators at gamma + alpha and gamma - alpha; it is widest at its
+        // centre, half-way between them, and the centre moves back with the height.
+        PickShape s;
+        s.noseRadius = 0.0;
+        s.carbideDiameter = 0.4;
+        s.bodyDiameter = 0.4;
+        s.bodyHalfAngle = 40.0;
+        const PickGeometry g(s);
+        const double zMax = 12.5 * mm, step = 0.05 * mm;
+        const double g1 = (45.0 + 40.0) * M_PI / 180.0, g2 = (45.0 - 40.0) * M_PI / 180.0;
+        const double centre = -0.5 * zMax * (1.0 / std::tan(g1) + 1.0 / std::tan(g2));
+        CHECK(g.sweptRear(zMax, step, 0.0) == Approx(centre).margin(2.0 * step));
+    }
+    SECTION("the default pick against a search of each height's widest section") {
+        // The sections of a convex solid at one height have a width that is concave in x: the
+        // rearmost point that still widens the groove at that height is the rearmost one within
+        // the tolerance of the widest, found by golden section and bisection; the pick's swept
+        // rear is the rearmost over the heights.
+        const PickGeometry g = defaultPick();
+        for (const double d : {5 * mm, 10 * mm, 20 * mm}) {
+            const double h = d / 8, zMax = d + 2 * h, step = h / 8, tol = 0.01 * h;
+            Vec3 lo, hi;
+            g.boxBelow(zMax, 0.0, lo, hi);
+            double oracle = 0.0;
+            for (double z = std::max(hi[2], 0.0); z >= lo[2]; z -= step) {
+                double a = lo[0], b = hi[0];
+                const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+                for (int it = 0; it < 80; ++it) {
+                    const double m1 = b - r * (b - a), m2 = a + r * (b - a);
+                    if (sectionWidth(g, m1, z) < sectionWidth(g, m2, z))
+                        a = m1;
+                    else
+                        b = m2;
+                }
+                const double widest = sectionWidth(g, 0.5 * (a + b), z);
+                if (widest < 0) continue;
+                double ahead = 0.5 * (a + b), behind = lo[0] - step;
+                for (int it = 0; it < 60; ++it) {
+                    const double m = 0.5 * (ahead + behind);
+                    (sectionWidth(g, m, z) >= widest - tol ? ahead : behind) = m;
+                }
+                oracle = std::min(oracle, ahead);
+            }
+            const double got = g.sweptRear(zMax, step, tol);
+            INFO("d = " << d / mm << " mm: swept rear " << got / mm << " mm, oracle " << oracle / mm
+                        << " mm, the pick's rear at the surface " << lo[0] / mm << " mm");
+            CHECK(got == Approx(oracle).margin(2.0 * step));
+            // Well ahead of the pick's rear at the surface: its body runs in its own groove there.
+            CHECK(got > lo[0] + 10 * mm);
+        }
+    }
+}

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace jetpick {
 namespace {
@@ -201,6 +202,33 @@ bool PickGeometry::segmentMayReach(const Vec3& p, const Vec3& u, double sMax, do
     if (disc < 0.0) return false;
     const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
     return (q != 0.0 && (test(q / A) || test(C / q))) || (q == 0.0 && test(0.0));
+}
+
+double PickGeometry::sweptRear(double zMax, double step, double tolerance) const {
+    Vec3 lo, hi;
+    boxBelow(zMax, 0.0, lo, hi);
+    const Vec3 tip{0.0, 0.0, 0.0};
+    const double reach = mVertex[2].rho + 2.0 * mShape.noseRadius; // wider than any section
+    // Heights from the top down, so that the top (the surface) is one of them.
+    const double top = std::max(hi[2], 0.0);
+    const size_t nz = size_t(std::floor((top - lo[2]) / step)) + 1;
+    // The half-width swept so far at each height: the sections are symmetric in y and convex, so
+    // at one height the swept part is the interval of the widest section ahead.
+    std::vector<double> swept(nz, -1.0);
+    double rear = 0.0;
+    for (double x = hi[0]; x >= lo[0]; x -= step)
+        for (size_t k = 0; k < nz; ++k) {
+            const double z = top - double(k) * step;
+            if (!contains({x, 0.0, z}, tip)) continue;
+            double in = 0.0, out = reach;
+            for (int it = 0; it < 40; ++it) {
+                const double mid = 0.5 * (in + out);
+                (contains({x, mid, z}, tip) ? in : out) = mid;
+            }
+            if (in >= swept[k] - tolerance) rear = std::min(rear, x);
+            swept[k] = std::max(swept[k], in);
+        }
+    return rear;
 }
 
 } // namespace jetpick

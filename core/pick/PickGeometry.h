@@ -62,6 +62,14 @@ class PickGeometry {
     /// the tip (the part that can meet the rock), grown by `margin`.
     void boxBelow(double zMax, double margin, Vec3& lo, Vec3& hi) const;
 
+    /// The rearmost point (x relative to the tip, m, at most 0) at which the pick, moving along +x,
+    /// can still touch rock below the height `zMax` over the tip: behind it the pick's section at
+    /// every height is no wider than what its part ahead has swept clear already (within
+    /// `tolerance`, m), so it moves through its own groove. Sampled every `step` (m) along x and z,
+    /// the widths found by bisection. For a pick whose clearance face rises behind the tip this
+    /// is where its flanks stop widening the groove, well ahead of its rear at the surface.
+    double sweptRear(double zMax, double step, double tolerance) const;
+
     /// Profile vertices: tangent point nose/cone, cone/body seam, body/shank seam, end of shank.
     struct Vertex {
         double t, rho;

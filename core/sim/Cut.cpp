@@ -60,7 +60,8 @@ CutExtent cutExtent(const SceneDesc& s, const PickGeometry& geometry) {
     e.startX = -(p.noseRadius + 2.0 * h);
     Vec3 lo, hi;
     geometry.boxBelow(d + 2.0 * h, 0.0, lo, hi);
-    e.behind = -lo[0] + p.windowBehind * d;
+    // Behind the tip the pick touches the rock only where its flanks still widen the groove.
+    e.behind = -geometry.sweptRear(d + 2.0 * h, 0.125 * h, 0.01 * h) + p.windowBehind * d;
     e.ahead = hi[0] + p.windowAhead * d;
     if (s.jet.mode != "none") {
         const Box w = jetWaterRegion(jetLayout(s), d);

@@ -5,7 +5,8 @@
 // The pick starts with its nose just outside the block's entry face x = 0 and travels
 // `pick.travel` along x at speed = physical speed * speed-up; the rock density is multiplied by
 // `rock.mass_scaling`. Only a window of the cut band around the pick is active: from
-// `pick.window_behind_depths` d behind the pick's rear at the rock to `pick.window_ahead_depths` d
+// `pick.window_behind_depths` d behind the rearmost point where the pick still touches the rock
+// (PickGeometry::sweptRear(): where its flanks stop widening the groove) to `pick.window_ahead_depths` d
 // ahead of the nose. When the pick has moved `pick.window_step_depths` d the window is rebuilt
 // further on: cells behind it are frozen (their energy goes to energy.frozen), new cells ahead start
 // at rest, and the cells eroded so far are kept as the groove. The truncation faces of the window

@@ -133,7 +133,8 @@ std::vector<ParamSpec> buildTable() {
         real("pick.window_ahead_depths", "-", 1.0, 0.5, 50.0, incl, M(pick.windowAhead),
              "active rock window ahead of the pick nose, in cutting depths"),
         real("pick.window_behind_depths", "-", 1.0, 0.0, 50.0, incl, M(pick.windowBehind),
-             "active rock window behind the pick's rear at the rock, in cutting depths"),
+             "active rock window behind the rearmost point where the pick can touch the rock, in cutting "
+             "depths"),
         real("pick.window_step_depths", "-", 1.0, 0.05, 50.0, incl, M(pick.windowStep),
              "pick travel between moves of the window, in cutting depths"),
 

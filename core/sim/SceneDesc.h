@@ -69,7 +69,7 @@ struct PickDesc {
     double speedUp = 300.0;           ///< simulated speed / physical speed, - (10 m/s)
     double penaltyScale = 1.0;        ///< contact penalty stiffness multiplier, -
     double windowAhead = 3.0;         ///< active window ahead of the nose, in cutting depths
-    double windowBehind = 1.5;        ///< active window behind the pick's rear at the rock, in depths
+    double windowBehind = 1.5;        ///< active window behind the pick's swept rear, in depths
     double windowStep = 1.0;          ///< pick travel between window moves, in cutting depths
 };
 
