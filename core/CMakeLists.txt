@@ -2,6 +2,7 @@
 add_library(jetpick_core
   analysis/CutAnalysis.cpp
   analysis/Spectrum.cpp
+  convert/FromScene.cpp
   coupling/JetCut.cpp
   coupling/JetLayout.cpp
   coupling/PickWall.cpp
@@ -15,8 +16,10 @@ add_library(jetpick_core
   sim/Bench.cpp
   sim/JetPlate.cpp
   sim/Cut.cpp
-  sim/Fidelity.cpp
-  sim/ParamTable.cpp
+  sim/CutReport.cpp
+  scene/Fidelity.cpp
+  scene/ParamTable.cpp
+  sim/SceneCheck.cpp
   sim/Specimen.cpp
   sim/Verification.cpp
   sph/CellList.cpp

@@ -4,7 +4,7 @@
 #include "Plots.h"
 #include "SceneFile.h"
 #include "StudyCommon.h"
-#include "sim/Fidelity.h"
+#include "scene/Fidelity.h"
 
 #include <algorithm>
 #include <cmath>

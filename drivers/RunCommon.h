@@ -3,7 +3,7 @@
 
 #include "SceneFile.h"
 #include "rock/RockModel.h"
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <chrono>
 #include <ctime>

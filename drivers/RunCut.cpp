@@ -4,8 +4,8 @@
 #include "Progress.h"
 #include "RunCommon.h"
 #include "SpectrumOut.h"
-#include "analysis/CutAnalysis.h"
 #include "sim/Cut.h"
+#include "sim/CutReport.h"
 
 #include <fmt/core.h>
 #include <iostream>

@@ -1,7 +1,7 @@
 #include "StudyCommon.h"
 
 #include "SceneFile.h"
-#include "sim/Fidelity.h"
+#include "scene/Fidelity.h"
 
 #include <chrono>
 #include <fcntl.h>

@@ -3,7 +3,7 @@
 // a time, and reading back the summaries they leave.
 
 #include "RunCommon.h"
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <map>
 #include <optional>

@@ -6,7 +6,7 @@
 #include "SceneFile.h"
 #include "StudyCommon.h"
 #include "SweepFile.h"
-#include "sim/Fidelity.h"
+#include "scene/Fidelity.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,9 @@
 #include "SceneFile.h"
 
 #include "InputText.h"
-#include "sim/Cut.h"
-#include "sim/ParamTable.h"
+#include "scene/ParamTable.h"
+#include "scene/SceneError.h"
+#include "sim/SceneCheck.h"
 
 #include <cmath>
 #include <fstream>
@@ -119,28 +120,11 @@ int lineOfKey(const KeyLines& lines, const std::string& key) {
 }
 
 void checkRelations(const SceneDesc& s, const std::string& origin, const KeyLines& lines) {
-    auto fail = [&](const std::string& key, const std::string& why) {
-        throw InputError(origin, lineOfKey(lines, key), key, why);
-    };
-    if (s.type == "specimen") {
-        if (s.specimen.length < 2.0 * s.rock.voxelSize)
-            fail("specimen.length_mm", "the specimen must be at least two voxels (rock.voxel_mm) long");
-        if (s.specimen.width < 0.5 * s.rock.voxelSize)
-            fail("specimen.width_mm", "the specimen must be at least one voxel (rock.voxel_mm) wide");
-        const double cells =
-            (s.specimen.length / s.rock.voxelSize) * std::pow(s.specimen.width / s.rock.voxelSize, 2);
-        if (cells > 5.0e7) fail("rock.voxel_mm", "the specimen would need more than 5e7 cells");
+    try {
+        checkScene(s);
+    } catch (const SceneError& e) {
+        throw InputError(origin, lineOfKey(lines, e.key), e.key, e.reason);
     }
-    if (s.type == "cut") {
-        const SceneProblem p = cutSceneProblem(s);
-        if (!p.key.empty()) fail(p.key, p.reason);
-    }
-    // The crack band needs a softening branch that does not snap back within one cell.
-    const double elasticStrain = s.rock.tensileStrength / s.rock.youngsModulus;
-    const double crackStrain = 2.0 * s.rock.fractureEnergy / (s.rock.tensileStrength * s.rock.voxelSize);
-    if (crackStrain <= elasticStrain)
-        fail("rock.voxel_mm", "the cell is too large for the fracture energy: the crack band would snap back "
-                              "(need 2 G_f / (sigma_t h) > sigma_t / E)");
 }
 
 } // namespace

@@ -4,7 +4,7 @@
 // Every failure is an InputError naming the file (or the `--set` argument), the line and the key;
 // the driver turns it into exit code 2. Nothing here writes files.
 
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <stdexcept>
 #include <string>

@@ -2,7 +2,7 @@
 
 #include "InputText.h"
 #include "SceneFile.h"
-#include "sim/ParamTable.h"
+#include "scene/ParamTable.h"
 
 #include <algorithm>
 #include <charconv>

@@ -53,3 +53,8 @@ add_test(NAME validation-set
                  $<TARGET_FILE:jetpick> ${CMAKE_CURRENT_BINARY_DIR}/validation_set)
 add_test(NAME validation-smoke
          COMMAND bash -c "bash '${CMAKE_SOURCE_DIR}/validation/run.sh' --smoke --threads 2 --binary '$<TARGET_FILE:jetpick>' --out '${CMAKE_CURRENT_BINARY_DIR}/validation_smoke' && /usr/bin/python3 '${CMAKE_SOURCE_DIR}/tests/check_validation_smoke.py' '${CMAKE_CURRENT_BINARY_DIR}/validation_smoke'")
+
+# The layers of core/: no include from a lower layer into a higher one, no two objects of the core
+# library calling each other (tests/check_layers.py).
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/check_layers.py ${CMAKE_SOURCE_DIR}
+                             ${CMAKE_BINARY_DIR}/core/CMakeFiles/jetpick_core.dir)

@@ -1,4 +1,5 @@
 // The active band of a cut and its boundary.
+#include "convert/FromScene.h"
 #include "rock/Band.h"
 #include "sim/Specimen.h"
 

@@ -1,9 +1,10 @@
 // The rock as a wall for the water: which cells and points take part, erosion, and the load.
+#include "convert/FromScene.h"
 #include "coupling/JetCut.h"
 #include "coupling/PickWall.h"
 #include "coupling/RockWall.h"
+#include "scene/Fidelity.h"
 #include "sim/Cut.h"
-#include "sim/Fidelity.h"
 #include "sim/JetPlate.h"
 #include "sim/Specimen.h"
 
@@ -200,7 +201,7 @@ TEST_CASE("a rock eroded at random: the wall is every point of a live cell withi
 TEST_CASE("the water's force goes to the cells' nodes in equal parts and adds up", "[coupling]") {
     // A column of water at 100 m/s on a small block, one water step: the loads carry its force.
     SceneDesc s;
-    const sph::FluidParams fp = sph::fluidParamsFromScene(s.water);
+    const sph::FluidParams fp = fluidParamsFromScene(s.water);
     sph::WcsphFluid fluid(fp);
     auto rock = block(4, 4, 2, 1e-3);
     RockWall rw(fp.spacing, fluid.kernel().support());
@@ -306,7 +307,7 @@ TEST_CASE("water thrown at the pick stays out of its steel and pushes it, equal 
         size_t inSteel, activeAtStart, steps, missed;
     };
     auto run = [&](bool culling) {
-        sph::FluidParams fp = sph::fluidParamsFromScene(s.water);
+        sph::FluidParams fp = fluidParamsFromScene(s.water);
         fp.wallCulling = culling;
         sph::WcsphFluid fluid(fp);
         const double dx = fp.spacing;
@@ -434,7 +435,7 @@ TEST_CASE("no water passes through intact rock at the presets' particle-to-cell 
                 const double dx = 0.25e-3, h = ratio * dx;
                 SceneDesc s;
                 s.water.particleSpacing = dx;
-                sph::WcsphFluid fluid(sph::fluidParamsFromScene(s.water));
+                sph::WcsphFluid fluid(fluidParamsFromScene(s.water));
                 auto rock = block(8, 8, 6, h);
                 RockWall rw(dx, fluid.kernel().support());
                 rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, fluid.wall());
@@ -733,7 +734,7 @@ TEST_CASE("escaped spray: only water that rises clear of the rock on a path that
     scene.jet.distance = 5e-3;
     const JetLayout layout = jetLayout(scene);
     const PickGeometry pick(pickShapeFromScene(scene.pick));
-    const sph::FluidParams fp = sph::fluidParamsFromScene(scene.water);
+    const sph::FluidParams fp = fluidParamsFromScene(scene.water);
     const Vec3 tip{0.02, 0.0, -5e-3}, pickVelocity{10.0, 0.0, 0.0};
     sph::NozzleDesc nd;
     nd.exit = {tip[0] + layout.exit[0], tip[1] + layout.exit[1], tip[2] + layout.exit[2]};

@@ -1,4 +1,5 @@
 // The linear cut: contact forces, momentum, energy, the moving window.
+#include "convert/FromScene.h"
 #include "rock/Band.h"
 #include "sim/Cut.h"
 #include "sim/Specimen.h"

@@ -1,6 +1,7 @@
 // Writers: VTK read back with an independent reader (meshio), rock.vdb round trip, run folder.
 #include "Output.h"
 #include "TestSupport.h"
+#include "convert/FromScene.h"
 #include "sim/Specimen.h"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
 // Jet placements from the pick's geometry: aim points, clearances, refusals.
+#include "convert/FromScene.h"
 #include "coupling/JetLayout.h"
 #include "sim/Cut.h"
 

@@ -2,8 +2,11 @@
 // exit codes and its promise to write nothing for bad input.
 #include "SceneFile.h"
 #include "TestSupport.h"
-#include "sim/Fidelity.h"
-#include "sim/ParamTable.h"
+#include "scene/Fidelity.h"
+#include "scene/ParamTable.h"
+#include "scene/SceneError.h"
+#include "sim/Cut.h"
+#include "sim/SceneCheck.h"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -43,7 +46,59 @@ int runJetpick(const std::string& args) {
     return jetpick::test::shell(std::string(JETPICK_BINARY) + " " + args + " >/dev/null 2>&1");
 }
 
+/// The SceneError that checkScene throws for `s`.
+SceneError sceneError(const SceneDesc& s) {
+    try {
+        checkScene(s);
+    } catch (const SceneError& e) {
+        return e;
+    }
+    FAIL("expected a SceneError");
+    return SceneError("", "");
+}
+
 } // namespace
+
+TEST_CASE("the scene's checks throw one typed error naming the key", "[scene][errors]") {
+    SECTION("a cut of less than two cells") {
+        SceneDesc s;
+        s.pick.depth = 1.5 * s.rock.voxelSize;
+        const SceneError e = sceneError(s);
+        CHECK(e.key == "pick.depth_mm");
+        CHECK(std::string(e.what()) == e.key + ": " + e.reason);
+        // the simulation refuses it with the same error
+        CHECK_THROWS_AS(CutSimulation(s), SceneError);
+    }
+    SECTION("a jet in front that passes through the pick (the jet's layout)") {
+        SceneDesc s;
+        s.jet.mode = "JFP";
+        s.jet.distance = 0.0;
+        s.pick.attackAngle = 80.0; // the pick leans over the aim point
+        s.jet.standoff = 20e-3;
+        const SceneError e = sceneError(s);
+        CHECK(e.key == "jet.distance_mm");
+        CHECK(e.reason.find("passes through the pick") != std::string::npos);
+    }
+    SECTION("a pick whose carbide is narrower than its nose") {
+        SceneDesc s;
+        s.pick.carbideDiameter = 0.5 * s.pick.noseRadius;
+        CHECK(sceneError(s).key == "pick.carbide_diameter_mm");
+        s.jet.mode = "JFP"; // the shape is checked before the jet is laid out on it
+        CHECK(sceneError(s).key == "pick.carbide_diameter_mm");
+    }
+    SECTION("cells too large for the crack band") {
+        SceneDesc s;
+        s.type = "specimen";
+        s.rock.voxelSize = 5e-3;
+        s.rock.fractureEnergy = 1e-3;
+        s.specimen.length = 20e-3;
+        s.specimen.width = 10e-3;
+        CHECK(sceneError(s).key == "rock.voxel_mm");
+    }
+    SECTION("the default scene runs") {
+        CHECK_NOTHROW(checkScene(SceneDesc{}));
+    }
+}
 
 TEST_CASE("a scene file sets values in file units and converts to SI", "[scene]") {
     const SceneDesc s =

@@ -16,8 +16,8 @@
 //
 // Units: SI in, SI out.
 
+#include "analysis/ForceSample.h"
 #include "rock/VoxelIndex.h"
-#include "sim/Cut.h"
 
 #include <vector>
 
@@ -50,15 +50,5 @@ struct GrooveProfile {
 /// The mean cross-section of the removed cells whose x-centre lies in [xFrom, xTo], voxel h. The
 /// width spans the columns whose mean removed depth is at least half a cell.
 GrooveProfile grooveProfile(const std::vector<Ijk>& removed, double h, double xFrom, double xTo);
-
-/// Everything a finished cut reports: its steady part, force statistics (smoothed over half a
-/// cell), the removed cells, the mean groove under the steady part and the specific energy.
-struct CutReport {
-    ForceStatistics force;
-    std::vector<Ijk> removed;
-    GrooveProfile groove;
-    double specificEnergy = 0; ///< mean cutting force over the mean groove area, J/m^3
-};
-CutReport analyseCut(const CutSimulation& cut, double depth, double voxel);
 
 } // namespace jetpick

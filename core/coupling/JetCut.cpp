@@ -1,6 +1,6 @@
 #include "coupling/JetCut.h"
 
-#include "sim/Cut.h"
+#include "convert/FromScene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -46,7 +46,7 @@ constexpr double kEscapePressure = 0.01;
 
 JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     : mScene(scene), mLayout(jetLayout(scene)), mWall(scene.water.particleSpacing, 0.0) {
-    mFluid = std::make_unique<sph::WcsphFluid>(sph::fluidParamsFromScene(scene.water));
+    mFluid = std::make_unique<sph::WcsphFluid>(fluidParamsFromScene(scene.water));
     mWall = RockWall(scene.water.particleSpacing, mFluid->kernel().support());
     mRate = scene.jet.couplingRate;
     mPore = scene.jet.porePressure;

@@ -1,6 +1,7 @@
 #include "coupling/JetLayout.h"
 
-#include "sim/Cut.h"
+#include "convert/FromScene.h"
+#include "scene/SceneError.h"
 
 #include <algorithm>
 #include <cmath>
@@ -55,7 +56,7 @@ double jetClearance(const PickGeometry& pick, const Vec3& from, const Vec3& dir,
 
 JetLayout jetLayout(const SceneDesc& scene) {
     const JetDesc& jet = scene.jet;
-    if (jet.mode == "none") throw std::invalid_argument("jet.mode: 'none' has no layout");
+    if (jet.mode == "none") throw SceneError("jet.mode", "'none' has no layout");
     const PickGeometry pick(pickShapeFromScene(scene.pick));
     const double d = scene.pick.depth, r = jet.radius;
     JetLayout L;
@@ -79,10 +80,11 @@ JetLayout jetLayout(const SceneDesc& scene) {
         L.exit = add(L.aim, L.direction, -jet.standoff);
         L.clearance = jetClearance(pick, L.exit, L.direction, jet.standoff, r);
         if (L.clearance < 0.0)
-            throw std::invalid_argument(
-                "jet.distance_mm: the " + jet.mode + " jet at l = " + std::to_string(jet.distance * 1e3) +
-                " mm, inclination " + std::to_string(tilt / kDeg) + " deg passes through the pick (by " +
-                std::to_string(-L.clearance * 1e3) + " mm)");
+            throw SceneError("jet.distance_mm", "the " + jet.mode +
+                                                    " jet at l = " + std::to_string(jet.distance * 1e3) +
+                                                    " mm, inclination " + std::to_string(tilt / kDeg) +
+                                                    " deg passes through the pick (by " +
+                                                    std::to_string(-L.clearance * 1e3) + " mm)");
     } else if (jet.mode == "JCP") {
         // Leaves the nose where the axis meets it, along the axis towards the rock.
         L.exit = add(pick.centreFromTip(), a, -scene.pick.noseRadius);
@@ -97,7 +99,7 @@ JetLayout jetLayout(const SceneDesc& scene) {
         L.aim = kTip;
         L.direction = unit(add(L.aim, L.exit, -1.0));
     } else {
-        throw std::invalid_argument("jet.mode: unknown mode '" + jet.mode + "'");
+        throw SceneError("jet.mode", "unknown mode '" + jet.mode + "'");
     }
     return L;
 }

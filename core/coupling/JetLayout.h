@@ -23,7 +23,7 @@
 // Units: SI.
 
 #include "pick/PickGeometry.h"
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <string>
 
@@ -43,7 +43,7 @@ struct JetLayout {
 /// Clearance kept between a jet and the pick's front face at P0, m.
 constexpr double kJetClearance = 0.25e-3;
 
-/// The layout of the scene's jet (mode != "none"). Throws std::invalid_argument naming the key when
+/// The layout of the scene's jet (mode != "none"). Throws SceneError naming the key when
 /// the layout cannot be built (its jet would pass through the pick).
 JetLayout jetLayout(const SceneDesc& scene);
 

@@ -22,7 +22,7 @@
 //
 // All functions are pure, inline and thread-safe: they are called from the element loop.
 
-#include "rock/Lanes.h"
+#include "base/Lanes.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -31,7 +31,7 @@
 namespace jetpick {
 
 /// Symmetric stress or strain in Voigt order xx, yy, zz, xy, yz, xz (tensor shear components),
-/// of one cell (T = double) or of the lanes of several (rock/Lanes.h).
+/// of one cell (T = double) or of the lanes of several (base/Lanes.h).
 template <class T>
 struct Sym6T {
     T xx{}, yy{}, zz{}, xy{}, yz{}, xz{};

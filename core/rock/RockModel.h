@@ -18,8 +18,8 @@
 //
 // Units: SI. Ownership: a RockModel owns all its arrays and its VoxelIndex.
 
+#include "base/PaddedArray.h"
 #include "rock/Material.h"
-#include "rock/PaddedArray.h"
 #include "rock/VoxelIndex.h"
 
 #include <cstdint>

@@ -1,8 +1,8 @@
 #include "sim/Bench.h"
 
+#include "convert/FromScene.h"
 #include "rock/RockModel.h"
-#include "sim/SceneDesc.h"
-#include "sim/Specimen.h"
+#include "scene/SceneDesc.h"
 #include "sph/Fluid.h"
 
 #include <algorithm>
@@ -63,7 +63,7 @@ std::vector<BenchFigure> benchRock(const BenchOptions& opt) {
 
 std::vector<BenchFigure> benchSph(const BenchOptions& opt) {
     sph::FluidParams fp; // the default water
-    fp.eos = sph::WaterEos::fromDesc(WaterDesc{});
+    fp.eos = waterEosFromScene(WaterDesc{});
     sph::WcsphFluid fluid(fp);
     const int n = opt.particlesPerEdge;
     const double dx = fp.spacing;

@@ -1,6 +1,7 @@
 #include "sim/Cut.h"
 
-#include "sim/Specimen.h"
+#include "convert/FromScene.h"
+#include "scene/SceneError.h"
 
 #include <algorithm>
 #include <chrono>
@@ -21,17 +22,6 @@ uint64_t cellKey(const Ijk& c) {
 }
 
 } // namespace
-
-PickShape pickShapeFromScene(const PickDesc& p) {
-    PickShape s;
-    s.noseRadius = p.noseRadius;
-    s.coneHalfAngle = p.coneHalfAngle;
-    s.carbideDiameter = p.carbideDiameter;
-    s.bodyHalfAngle = p.bodyHalfAngle;
-    s.bodyDiameter = p.bodyDiameter;
-    s.attackAngle = p.attackAngle;
-    return s;
-}
 
 namespace {
 
@@ -76,47 +66,43 @@ CutExtent cutExtent(const SceneDesc& s, const PickGeometry& geometry) {
 
 } // namespace
 
-SceneProblem cutSceneProblem(const SceneDesc& s) {
+void checkCutScene(const SceneDesc& s) {
     const double h = s.rock.voxelSize, d = s.pick.depth;
     if (d < 2.0 * h)
-        return {"pick.depth_mm",
-                "the cut must be at least two cells (rock.voxel_mm) deep to resolve the chip"};
+        throw SceneError("pick.depth_mm",
+                         "the cut must be at least two cells (rock.voxel_mm) deep to resolve the chip");
     if (d > 0.5 * s.rock.blockHeight)
-        return {"pick.depth_mm",
-                "the cut must be shallower than half the block height (rock.block_height_mm)"};
-    if (s.jet.mode != "none") {
-        try {
-            jetLayout(s);
-        } catch (const std::invalid_argument& e) {
-            const std::string what = e.what();
-            const size_t colon = what.find(": ");
-            return {what.substr(0, colon), colon == std::string::npos ? what : what.substr(colon + 2)};
-        }
-        if (s.water.particleSpacing > 0.5 * s.rock.voxelSize)
-            return {"water.particle_spacing_mm",
-                    "the water's particles must be at most half a rock cell (rock.voxel_mm) apart, or the "
-                    "rock's wall is too thin for them"};
-        if (s.water.particleSpacing > s.jet.radius)
-            return {"water.particle_spacing_mm", "the particle spacing must not exceed the jet radius"};
-    }
+        throw SceneError("pick.depth_mm",
+                         "the cut must be shallower than half the block height (rock.block_height_mm)");
+    // The pick shape first: the jet's layout is built on it.
     std::optional<PickGeometry> geometry;
     try {
         geometry.emplace(pickShapeFromScene(s.pick));
     } catch (const std::invalid_argument& e) {
-        return {"pick.carbide_diameter_mm", e.what()};
+        throw SceneError("pick.carbide_diameter_mm", e.what());
+    }
+    if (s.jet.mode != "none") {
+        jetLayout(s); // throws SceneError naming the jet's key
+        if (s.water.particleSpacing > 0.5 * s.rock.voxelSize)
+            throw SceneError(
+                "water.particle_spacing_mm",
+                "the water's particles must be at most half a rock cell (rock.voxel_mm) apart, or "
+                "the rock's wall is too thin for them");
+        if (s.water.particleSpacing > s.jet.radius)
+            throw SceneError("water.particle_spacing_mm",
+                             "the particle spacing must not exceed the jet radius");
     }
     const CutExtent e = cutExtent(s, *geometry);
     const CutBand b = cutBand(e.band);
     const double cells =
         std::ceil((e.ahead + e.behind) / h) * double(b.hi.j - b.lo.j) * double(b.hi.k - b.lo.k);
-    if (cells > 5.0e7) return {"rock.voxel_mm", "the cut's active window would need more than 5e7 cells"};
-    return {};
+    if (cells > 5.0e7)
+        throw SceneError("rock.voxel_mm", "the cut's active window would need more than 5e7 cells");
 }
 
 namespace {
 const SceneDesc& checkedCut(const SceneDesc& s) {
-    const SceneProblem p = cutSceneProblem(s);
-    if (!p.key.empty()) throw std::invalid_argument(p.key + ": " + p.reason);
+    checkCutScene(s);
     return s;
 }
 } // namespace

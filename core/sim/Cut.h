@@ -20,12 +20,13 @@
 //
 // The caller owns the loop: while (!cut.done()) cut.step();
 
+#include "analysis/ForceSample.h"
 #include "coupling/JetCut.h"
 #include "pick/Contact.h"
 #include "pick/PickGeometry.h"
 #include "rock/Band.h"
 #include "rock/RockModel.h"
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <array>
 #include <memory>
@@ -34,30 +35,14 @@
 
 namespace jetpick {
 
-struct ForceSample {
-    double travel;                       ///< pick travel from the start, m
-    double time;                         ///< simulated time, s
-    double fc, fn, fs;                   ///< force on the pick (rock contact and water), along -x, z and y, N
-    double jetFx = 0;                    ///< force of the water on the rock along the cut, N
-    double jetFy = 0;                    ///< sideways force of the water on the rock, N
-    double jetFz = 0;                    ///< vertical force of the water on the rock (down is negative), N
-    double fcWater = 0;                  ///< the water's part of fc, N
-    std::array<double, 3> nozzle{};      ///< force of the water on the nozzle's buffer, N
-    std::array<double, 3> waterOnPick{}; ///< force of the water on the pick (x, y, z), N
-};
-
-/// Pick shape of a scene.
-PickShape pickShapeFromScene(const PickDesc& pick);
-
-/// Why a cut scene cannot run: the scene key at fault and the reason, or an empty key when it can.
-struct SceneProblem {
-    std::string key, reason;
-};
-SceneProblem cutSceneProblem(const SceneDesc& scene);
+/// Throws SceneError (scene/SceneError.h) naming the key when a cut scene cannot run: too shallow
+/// or too deep for its cells and block, a jet that passes through the pick or whose water is too
+/// coarse for the rock's cells, a pick shape that does not close, a window of more than 5e7 cells.
+void checkCutScene(const SceneDesc& scene);
 
 class CutSimulation {
   public:
-    /// Throws std::invalid_argument naming the key when cutSceneProblem() finds one.
+    /// Throws SceneError naming the key when checkCutScene() finds the scene cannot run.
     explicit CutSimulation(const SceneDesc& scene);
 
     void step();

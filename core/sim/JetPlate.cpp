@@ -1,7 +1,7 @@
 #include "sim/JetPlate.h"
 
+#include "convert/FromScene.h"
 #include "coupling/RockWall.h"
-#include "sim/Specimen.h"
 #include "sph/Fluid.h"
 #include "sph/Nozzle.h"
 
@@ -28,7 +28,7 @@ void addPlate(sph::WcsphFluid& fluid, double r, double dx) {
 } // namespace
 
 JetPlateResult runJetPlate(const SceneDesc& scene, double pressure, double plateRadius) {
-    const sph::FluidParams fp = sph::fluidParamsFromScene(scene.water);
+    const sph::FluidParams fp = fluidParamsFromScene(scene.water);
     sph::WcsphFluid fluid(fp);
     const double dx = fp.spacing, radius = scene.jet.radius;
     JetPlateResult r;
@@ -91,7 +91,7 @@ JetPlateResult runJetPlate(const SceneDesc& scene, double pressure, double plate
 
 WaterHammerResult runWaterHammer(const SceneDesc& scene, double pressure, double slabRadius, double length) {
     WaterHammerResult r;
-    const sph::FluidParams fp = sph::fluidParamsFromScene(scene.water);
+    const sph::FluidParams fp = fluidParamsFromScene(scene.water);
     sph::WcsphFluid fluid(fp);
     const double dx = fp.spacing;
     r.speed = scene.jet.velocityCoefficient * std::sqrt(pressure * 1e-6);
@@ -184,7 +184,7 @@ std::array<double, 3> rockMomentum(const RockModel& rock) {
 
 JetBlockResult runJetOnBlock(const SceneDesc& scene, double pressure, double length, double settle) {
     JetBlockResult r;
-    const sph::FluidParams fp = sph::fluidParamsFromScene(scene.water);
+    const sph::FluidParams fp = fluidParamsFromScene(scene.water);
     sph::WcsphFluid fluid(fp);
     const double dx = fp.spacing, radius = scene.jet.radius;
     const double speed = scene.jet.velocityCoefficient * std::sqrt(pressure * 1e-6);

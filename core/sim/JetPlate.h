@@ -6,7 +6,7 @@
 // pressure on its axis settle to rho0 A v^2 and about 1/2 rho0 v^2 (REFERENCE.md); the water that
 // has spread past the plate's edge is removed. Physics only: returns numbers.
 
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <array>
 #include <vector>

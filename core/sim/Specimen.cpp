@@ -1,33 +1,12 @@
 #include "sim/Specimen.h"
 
+#include "convert/FromScene.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace jetpick {
-
-RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel, double cutDepth) {
-    RockMaterial m =
-        makeRockMaterial(r.density, r.youngsModulus, r.poissonRatio, r.ucs, r.tensileStrength,
-                         r.fractureEnergy, r.frictionAngle, r.dilationAngle, r.residualCohesion,
-                         r.softeningPlasticStrain, r.erosionDamage, r.erosionPlasticStrain, voxel);
-    // In a cut, the strain holds at the reference edge; a cell of edge `voxel` erodes at the same
-    // opening, so the criterion does not move with the resolution (as the crack band keeps G_f).
-    const double reference = r.erosionReferenceDepths * cutDepth;
-    m.erosionCrackStrain =
-        reference > 0.0 ? r.erosionCrackStrain * (reference / voxel) : r.erosionCrackStrain;
-    return m;
-}
-
-RockDynamics rockDynamicsFromScene(const RockDesc& r) {
-    RockDynamics d;
-    d.voxel = r.voxelSize;
-    d.massScaling = r.massScaling;
-    d.hourglassCoefficient = r.hourglassCoefficient;
-    d.bulkViscosity = r.bulkViscosity;
-    d.timeStepSafety = r.timeStepSafety;
-    return d;
-}
 
 SpecimenTest::SpecimenTest(const SpecimenDesc& spec, const RockDesc& rockDesc) {
     const double h = rockDesc.voxelSize;

@@ -13,21 +13,12 @@
 // The caller owns the loop: while (!test.done()) test.step();
 
 #include "rock/RockModel.h"
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <memory>
 #include <vector>
 
 namespace jetpick {
-
-/// Material constants of the rock in a scene, for cell edge `voxel` (m). In a cut of depth `cutDepth`
-/// (m; 0 outside a cut) a cracked cell erodes at a crack opening fixed by the depth:
-/// rock.erosion_crack_strain at the reference edge rock.erosion_reference_depths * cutDepth, scaled to
-/// the same opening on this edge (the strain as it is when either is 0).
-RockMaterial rockMaterialFromScene(const RockDesc& rock, double voxel, double cutDepth = 0);
-
-/// Dynamics settings of the rock in a scene (voxel, mass scaling, hourglass, bulk viscosity, safety).
-RockDynamics rockDynamicsFromScene(const RockDesc& rock);
 
 struct SpecimenSample {
     double time;   ///< s

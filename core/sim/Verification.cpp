@@ -1,9 +1,11 @@
 #include "sim/Verification.h"
 
-#include "analysis/CutAnalysis.h"
+#include "convert/FromScene.h"
 #include "rock/RockModel.h"
+#include "scene/Fidelity.h"
+#include "scene/SceneError.h"
 #include "sim/Cut.h"
-#include "sim/Fidelity.h"
+#include "sim/CutReport.h"
 #include "sim/JetPlate.h"
 #include "sim/Specimen.h"
 #include "sph/Eos.h"
@@ -223,9 +225,10 @@ struct CutOutcome {
 
 CutOutcome runCutCase(const SceneDesc& scene) {
     CutOutcome o;
-    const SceneProblem problem = cutSceneProblem(scene);
-    if (!problem.key.empty()) {
-        o.refused = problem.key + ": " + problem.reason;
+    try {
+        checkCutScene(scene);
+    } catch (const SceneError& e) {
+        o.refused = e.what();
         return o;
     }
     CutSimulation cut(scene);
@@ -435,7 +438,7 @@ std::vector<CheckResult> verifyStability(const SceneDesc& base, const StabilityC
 /// directly in long double, over both branches; (2) the compressed branch on its own Hugoniot,
 /// where it must give p = rho0 Us up; (3) the water hammer pressure of REFERENCE.md at 60 MPa.
 std::vector<CheckResult> verifyGruneisen(const SceneDesc& scene) {
-    const sph::WaterEos eos = sph::WaterEos::fromDesc([&] {
+    const sph::WaterEos eos = waterEosFromScene([&] {
         WaterDesc w = scene.water;
         w.eos = "gruneisen";
         return w;

@@ -2,7 +2,7 @@
 // Built-in verification cases (DESIGN §6): each runs a small model and compares one measured
 // number with its analytic or literature target. Physics only; the driver prints.
 
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <string>
 #include <vector>

@@ -6,26 +6,6 @@
 
 namespace jetpick::sph {
 
-WaterEos WaterEos::fromDesc(const WaterDesc& w) {
-    WaterEos e;
-    if (w.eos == "gruneisen")
-        e.kind = Kind::Gruneisen;
-    else if (w.eos == "tait")
-        e.kind = Kind::Tait;
-    else
-        throw std::invalid_argument("water.eos: unknown equation of state '" + w.eos + "'");
-    e.rho0 = w.density;
-    e.c = w.soundSpeed;
-    e.s1 = w.s1;
-    e.s2 = w.s2;
-    e.s3 = w.s3;
-    e.gamma0 = w.gamma0;
-    e.a = w.a;
-    e.taitGamma = w.taitExponent;
-    e.cavitation = w.cavitationPressure;
-    return e;
-}
-
 namespace {
 
 struct GruneisenTerms {

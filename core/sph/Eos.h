@@ -15,8 +15,6 @@
 //
 // Units: rho in kg/m^3, E in J/m^3, p in Pa, speeds in m/s.
 
-#include "sim/SceneDesc.h"
-
 namespace jetpick::sph {
 
 struct WaterEos {
@@ -26,9 +24,6 @@ struct WaterEos {
     double s1 = 1.921, s2 = -0.096, s3 = 0.0, gamma0 = 0.35, a = 0.0; ///< -
     double taitGamma = 7.0;                                           ///< -
     double cavitation = -0.1e6;                                       ///< pressure floor, Pa
-
-    /// From the scene's water; throws std::invalid_argument for an unknown EOS name.
-    static WaterEos fromDesc(const WaterDesc& water);
 
     /// Whether p depends on E, so that the particles must carry the energy equation.
     bool needsEnergy() const { return kind == Kind::Gruneisen && (gamma0 != 0.0 || a != 0.0); }

@@ -12,19 +12,6 @@ namespace jetpick::sph {
 
 using lanes::VecD;
 
-FluidParams fluidParamsFromScene(const WaterDesc& w) {
-    FluidParams p;
-    p.spacing = w.particleSpacing;
-    p.smoothingRatio = w.smoothingRatio;
-    p.kernel = kernelKindFromName(w.kernel);
-    p.alpha = w.artificialViscosity;
-    p.delta = w.densityDiffusion;
-    p.cfl = w.cfl;
-    p.wallCulling = w.wallCulling;
-    p.eos = WaterEos::fromDesc(w);
-    return p;
-}
-
 WcsphFluid::WcsphFluid(const FluidParams& params) : mParams(params) {
     if (!(params.spacing > 0.0) || !(params.smoothingRatio > 0.0))
         throw std::invalid_argument("water: particle spacing and smoothing ratio must be positive");

@@ -124,9 +124,6 @@ struct FluidParams {
     WaterEos eos;
 };
 
-/// The fluid parameters of the scene's water.
-FluidParams fluidParamsFromScene(const WaterDesc& water);
-
 /// Sums over the water, for conservation checks and the energy account.
 struct FluidTotals {
     std::array<double, 3> momentum{}; ///< kg m/s

@@ -12,7 +12,7 @@
 //
 // Units: h and r in m; W in 1/m^3; F in 1/m^5.
 
-#include "rock/Lanes.h"
+#include "base/Lanes.h"
 
 #include <string>
 

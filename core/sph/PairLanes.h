@@ -13,7 +13,7 @@
 // The kernels write their constants in the lane type's element type (lanes::ScalarOf), so the same
 // source serves double, VecD and VecP.
 
-#include "rock/Lanes.h"
+#include "base/Lanes.h"
 
 #include <cstring>
 

@@ -1,4 +1,4 @@
-#include "sim/Fidelity.h"
+#include "scene/Fidelity.h"
 
 #include <algorithm>
 #include <stdexcept>

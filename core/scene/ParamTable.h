@@ -6,7 +6,7 @@
 // are all driven from this table, so a key cannot be readable but undocumented, or documented but
 // unreadable.
 
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <string>
 #include <vector>

@@ -17,7 +17,7 @@
 //
 // Units: SI.
 
-#include "sim/SceneDesc.h"
+#include "scene/SceneDesc.h"
 
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "sim/ParamTable.h"
+#include "scene/ParamTable.h"
 
 #include <cmath>
 #include <limits>
