@@ -49,6 +49,7 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     double walk = 0; // sum over steps and terms of (Q dt)^2; each Q enters the sums of 8 nodes
     for (int s = 0; s < 600; ++s) {
         if (s % 20 == 0) contact.refresh(*rock, tip, 0.0, 1e-3);
+        rock->nodeLoads.clear();
         const Vec3 onPick = contact.apply(*rock, tip, velocity);
         touched = std::max(touched, contact.inContact());
         rockStep(*rock);
@@ -77,6 +78,31 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     // The pick pushed forward and down: the rock moves that way.
     CHECK(impulse[0] > 0);
     CHECK(impulse[2] < 0);
+}
+
+TEST_CASE("the contact adds its loads to those already on the rock's nodes", "[cut][contact]") {
+    const RockDesc rd;
+    auto rock = buildRockModel(boxCells({0, -6, -8}, {12, 6, 0}), rockMaterialFromScene(rd, 1e-3),
+                               rockDynamicsFromScene(rd));
+    const PickGeometry geometry(PickShape{});
+    PickContact contact(geometry, contactStiffness(*rock, 1.0), 0.2);
+    const Vec3 tip = {3e-3, 0.0, -1e-3}, velocity = {2.0, 0.0, 0.0};
+    contact.refresh(*rock, tip, 0.0, 1e-3);
+    rock->nodeLoads.clear();
+    const Vec3 alone = contact.apply(*rock, tip, velocity);
+    const std::vector<NodeLoad> loads = rock->nodeLoads;
+    REQUIRE(loads.size() > 3);
+    // With a load already on a node (the water's, say), the contact's follow it unchanged.
+    const NodeLoad earlier{0, {1.0, 2.0, 3.0}};
+    rock->nodeLoads = {earlier};
+    const Vec3 after = contact.apply(*rock, tip, velocity);
+    REQUIRE(rock->nodeLoads.size() == loads.size() + 1);
+    const auto same = [](const NodeLoad& a, const NodeLoad& b) {
+        return a.node == b.node && a.f[0] == b.f[0] && a.f[1] == b.f[1] && a.f[2] == b.f[2];
+    };
+    CHECK(same(rock->nodeLoads[0], earlier));
+    for (size_t i = 0; i < loads.size(); ++i) CHECK(same(rock->nodeLoads[i + 1], loads[i]));
+    CHECK(after == alone);
 }
 
 TEST_CASE("the contact penalty is never stiffer than the carbide", "[cut][contact]") {
@@ -205,9 +231,7 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
     CHECK(cut.jet()->peakParticles() > 0);
     // Every particle made is live or was removed.
     const JetCut& j = *cut.jet();
-    CHECK(j.emitted() == j.fluid().particles().size() + j.removedOutside() + j.removedSettled() +
-                             j.removedSqueezed() + j.removedCompressed() + j.removedOverpacked() +
-                             j.removedEscaped());
+    CHECK(j.emitted() == j.fluid().particles().size() + j.removed().total());
     // The compression far beyond any impact of the jet: on the Hugoniot, the EOS at that density
     // and the shock's energy gives rho0 Us up with up four times the free jet's speed.
     {
@@ -219,7 +243,7 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
         CHECK(rho > 1.4 * eos.rho0);
         CHECK(rho < 1.45 * eos.rho0); // 40 MPa: far below the Grueneisen form's pole at 2.15 rho0
         CHECK(j.densityMax() > eos.rho0);
-        CHECK(j.removedCompressed() == 0); // this cut compresses no water that far
+        CHECK(j.removed().compressed == 0); // this cut compresses no water that far
     }
     CHECK(j.particlesInPickMax() == 0);
     CHECK(j.particlesInRockMax() == 0);
@@ -271,13 +295,11 @@ TEST_CASE("jet.mode = none builds no water; a jet cut runs with the water's load
         const JetCut& q = *pressed.jet();
         const size_t steps = q.waterSteps();
         while (q.waterSteps() == steps) pressed.step(); // the next water step
-        CHECK(q.removedCompressed() == 3);
+        CHECK(q.removed().compressed == 3);
         CHECK(q.densityMax() > rho);
-        CHECK(q.emitted() == q.fluid().particles().size() + q.removedOutside() + q.removedSettled() +
-                                 q.removedSqueezed() + q.removedCompressed() + q.removedOverpacked() +
-                                 q.removedEscaped());
+        CHECK(q.emitted() == q.fluid().particles().size() + q.removed().total());
         for (int s = 0; s < 20; ++s) pressed.step();
-        CHECK(q.removedCompressed() == 3);
+        CHECK(q.removed().compressed == 3);
     }
 
     // JCP: the jet leaves the nose where the pick presses the rock; the two loads share nodes and

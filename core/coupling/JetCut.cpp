@@ -145,7 +145,7 @@ void JetCut::removeEscaped(const Vec3& tip, const Vec3& pickVelocity) {
     t.eos = &mFluid->params().eos;
     t.nozzle = mNozzle.get();
     if (escapedSpray(mFluid->particles(), t, mFlags))
-        mRemovedEscaped += mFluid->particles().eraseFlagged(mFlags);
+        mRemoved.escaped += mFluid->particles().eraseFlagged(mFlags);
 }
 
 void JetCut::removeCompressed() {
@@ -155,9 +155,7 @@ void JetCut::removeCompressed() {
     for (size_t i = 0; i < n; ++i) densest = std::max(densest, p.rho[i]);
     mDensityMax = std::max(mDensityMax, densest);
     if (densest <= mCompressedDensity) return;
-    mFlags.assign(n, 0);
-    for (size_t i = 0; i < n; ++i) mFlags[i] = p.rho[i] > mCompressedDensity;
-    mRemovedCompressed += p.eraseFlagged(mFlags);
+    mRemoved.compressed += p.eraseWhere([&](size_t i) { return p.rho[i] > mCompressedDensity; }, mFlags);
 }
 
 std::string JetCut::collapseReport() const {
@@ -215,167 +213,174 @@ std::string JetCut::collapseReport() const {
 }
 
 JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVelocity, bool rockChanged) {
-    const double h = rock.dynamics.voxel;
     // The water's clock (see the header): a rock step in which the water owes nothing takes no
     // water step and carries the last mean load. The node numbers of a load hold only until the
     // rock is renumbered, so a renumbering, like the first call, takes a step.
     mOwed += mRate * rock.dt;
     const bool water = mOwed > 0.0 || rockChanged || mWaterSteps == 0;
-    if (water) {
-        // Cells eroded out of the wall's reach leave it as it is (once there is a wall).
-        const bool built = mEroded != ~size_t(0);
-        if (built && !rockChanged && rock.erodedCells != mEroded && mWall.intact(rock))
-            mEroded = rock.erodedCells;
-        if (rockChanged || rock.erodedCells != mEroded || std::abs(tip[0] - mWallTipX) > 0.5 * h)
-            rebuildWall(rock, tip);
-        else
-            mWall.follow(rock, mFluid->wall());
-        mPickWall.place(mFluid->wall(), mWall.size(), tip, pickVelocity);
-        const auto& wz = mFluid->wall().z;
-        mRockTop = 0.0;
-        for (size_t w = 0; w < mWall.size(); ++w)
-            mRockTop = std::max(mRockTop, wz[w] + 0.5 * mScene.water.particleSpacing);
-    }
+    if (water) placeWalls(rock, tip, pickVelocity, rockChanged);
     mRock = &rock;
     mTip = tip;
-    // The pick has moved by one step onto the water at its face: that water goes ahead of it.
-    // Water that lands in the rock was caught where the pick presses the rock: it is squeezed
-    // out of the closing gap, which the cells cannot resolve, and removed.
-    {
-        double farthest = 0;
-        auto& p = mFluid->particles();
-        mPushedByPick += mPickWall.pushOut(p, mFluid->mass(), tip, pickVelocity, farthest, &mPushed);
-        mFluid->moved(farthest, 0.0);
-        if (!mPushed.empty()) {
-            std::vector<uint8_t> caught(p.size(), 0);
-            size_t any = 0;
-            for (const uint32_t i : mPushed) {
-                caught[i] = inIntactRock(rock, p.x[i], p.y[i], p.z[i]);
-                any += caught[i];
-            }
-            if (any) mRemovedSqueezed += p.eraseFlagged(caught);
-        }
-    }
-
+    pushAheadOfPick(rock, tip, pickVelocity);
     JetStepReport report;
-    if (water) {
-        // Water steps until the clock is paid; the nozzle moves with the pick meanwhile.
-        const size_t pickFirst = mWall.size();
-        // Owing several steps (f near 1), the last one lands on the rock's step, so that the water
-        // and the rock share one clock exactly; owing less than that, the water takes whole steps.
-        const bool land = mOwed >= 2.0 * mLastStable;
-        double duration = 0;
-        std::array<double, 3> nozzleImpulse{0.0, 0.0, 0.0};
-        do {
-            mParticleSteps += double(mFluid->particles().size());
-            try {
-                mFluid->computeRates();
-            } catch (const std::runtime_error& e) {
-                throw NumericalError(std::string("water, ") + std::to_string(mFluid->particles().size()) +
-                                         " particles: " + e.what(),
-                                     rock.step, rock.time);
-            }
-            const std::array<double, 3> held = mNozzle->constrain(*mFluid);
-            mLastStable = mFluid->stableTimeStep();
-            if (!(mLastStable >= kCollapsedStep * mJetStep))
-                throw NumericalError(collapseReport(), rock.step, rock.time);
-            const double dt = land ? std::min(mLastStable, mOwed) : mLastStable;
-            for (size_t a = 0; a < 3; ++a) nozzleImpulse[a] += held[a] * dt;
-            // The pump cannot push against more than its pressure: the exit speed follows the
-            // back pressure, relaxed over the time sound takes to cross the jet twice.
-            mBackPressure +=
-                (mNozzle->backPressure(held) - mBackPressure) * std::min(1.0, dt / mBackPressureTime);
-            mNozzle->throttle(mBackPressure);
-            mSpeedTime += mNozzle->speed() * dt;
-            mFluid->advance(dt);
-            mRemovedOverpacked +=
-                mFluid->removeOverpacked(kMaxPacking, kThinning * mScene.water.particleSpacing);
-            mWall.accumulate(*mFluid, dt);
-            mPickWall.accumulate(*mFluid, pickFirst, dt);
-            mEmitted += mNozzle->emit(*mFluid, dt, pickVelocity);
-            removeCompressed();
-            mOwed -= dt;
-            duration += dt;
-            ++report.waterSteps;
-        } while (mOwed > 0.0);
-        mWaterSteps += report.waterSteps;
-        mWaterTime += duration;
-        // The mean load of these steps, held until the next water step.
-        mLoad.forceOnRock = mWall.loads(rock, duration, mLoads, mPore ? &mWet : nullptr);
-        if (mPore) {
-            // Self-equilibrated per cell: the force on the rock stays the wall's.
-            mPorePressure.loads(rock, mWet, mLoads);
-            mPoreCellsMax = std::max(mPoreCellsMax, mPorePressure.cells());
-            mPoreCellSum += mPorePressure.cells();
-            mPoreEffectiveMax = std::max(mPoreEffectiveMax, mPorePressure.maxEffective());
-        }
-        ++mBatches;
-        mLoad.forceOnPick = mPickWall.meanForce(duration);
-        for (size_t a = 0; a < 3; ++a) mLoad.forceOnNozzle[a] = nozzleImpulse[a] / duration;
-    }
+    if (water) report.waterSteps = runWater(rock, pickVelocity);
+    // Phase 4: the load, the last water steps' mean, held between them.
     report.forceOnRock = mLoad.forceOnRock;
     report.forceOnPick = mLoad.forceOnPick;
     report.forceOnNozzle = mLoad.forceOnNozzle;
     addNodeLoads(rock, mLoads); // merged with the pick's: one load per node
-
-    // The rest of the pick's travel in this step carries the water field along with it.
-    const double carry = (1.0 - mRate) * rock.dt;
-    if (carry > 0.0) {
-        // The carry, and the rock's and the pick's walls over the whole step (the pick's wall is
-        // placed once per water batch: it moves f dt |v|, a micrometre, during a step). Water
-        // the carry would push into the rock stays at the rock.
-        const std::array<double, 3> d{pickVelocity[0] * carry, pickVelocity[1] * carry,
-                                      pickVelocity[2] * carry};
-        mFluid->carry(d, rock.dt);
-        mNozzle->shift(d);
-    }
-
-    // The region of interest moves with the pick; water that leaves it is gone.
-    const Box region = waterRegion();
-    mRemovedOutside += mFluid->removeOutside(plus(tip, region.lo), plus(tip, region.hi));
-    // Water that has settled into a slow film far from the action carries no load worth its cost.
-    {
-        auto& p = mFluid->particles();
-        const Vec3 aim = plus(tip, mLayout.aim);
-        const double slow2 = std::pow(kSettledSpeed * mLayout.speed, 2),
-                     far2 = kSettledDistance * kSettledDistance;
-        std::vector<uint8_t> settled(p.size(), 0);
-        size_t any = 0;
-        for (size_t i = 0; i < p.size(); ++i) {
-            const double dx = p.x[i] - aim[0], dy = p.y[i] - aim[1], dz = p.z[i] - aim[2];
-            const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-            settled[i] = v2 < slow2 && dx * dx + dy * dy + dz * dz > far2;
-            any += settled[i];
-        }
-        if (any) mRemovedSettled += p.eraseFlagged(settled);
-    }
-    removeEscaped(tip, pickVelocity);
-    if (mCalls++ % 16 == 0) {
-        const auto& p = mFluid->particles();
-        size_t inSteel = 0;
-        for (size_t i = 0; i < p.size(); ++i)
-            inSteel += mPickWall.inSteel({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]},
-                                         mScene.water.particleSpacing);
-        mInPickMax = std::max(mInPickMax, inSteel);
-        // Water inside intact rock: in a live cell whose 26 neighbours are all live too, outside
-        // the pick's outline.
-        size_t inRock = 0;
-        for (size_t i = 0; i < p.size(); ++i) {
-            if (mPickWall.inOutline({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]})) continue;
-            const Ijk c{int(std::floor(p.x[i] / h)), int(std::floor(p.y[i] / h)),
-                        int(std::floor(p.z[i] / h))};
-            bool intact = true;
-            for (int a = -1; a <= 1 && intact; ++a)
-                for (int b = -1; b <= 1 && intact; ++b)
-                    for (int q = -1; q <= 1 && intact; ++q)
-                        intact = liveCell(rock, {c.i + a, c.j + b, c.k + q});
-            inRock += intact;
-        }
-        mInRockMax = std::max(mInRockMax, inRock);
-    }
+    carryWithPick(rock.dt, pickVelocity);
+    removeStray(tip, pickVelocity);
+    if (mCalls++ % 16 == 0) countLeaks(rock, tip);
     report.particles = mFluid->particles().size();
     mPeak = std::max(mPeak, report.particles);
     return report;
+}
+
+void JetCut::placeWalls(const RockModel& rock, const Vec3& tip, const Vec3& pickVelocity, bool rockChanged) {
+    const double h = rock.dynamics.voxel;
+    // Cells eroded out of the wall's reach leave it as it is (once there is a wall).
+    const bool built = mEroded != ~size_t(0);
+    if (built && !rockChanged && rock.erodedCells != mEroded && mWall.intact(rock))
+        mEroded = rock.erodedCells;
+    if (rockChanged || rock.erodedCells != mEroded || std::abs(tip[0] - mWallTipX) > 0.5 * h)
+        rebuildWall(rock, tip);
+    else
+        mWall.follow(rock, mFluid->wall());
+    mPickWall.place(mFluid->wall(), mWall.size(), tip, pickVelocity);
+    const auto& wz = mFluid->wall().z;
+    mRockTop = 0.0;
+    for (size_t w = 0; w < mWall.size(); ++w)
+        mRockTop = std::max(mRockTop, wz[w] + 0.5 * mScene.water.particleSpacing);
+}
+
+void JetCut::pushAheadOfPick(const RockModel& rock, const Vec3& tip, const Vec3& pickVelocity) {
+    // The pick has moved by one step onto the water at its face: that water goes ahead of it.
+    // Water that lands in the rock was caught where the pick presses the rock: it is squeezed
+    // out of the closing gap, which the cells cannot resolve, and removed.
+    double farthest = 0;
+    auto& p = mFluid->particles();
+    mPushedByPick += mPickWall.pushOut(p, mFluid->mass(), tip, pickVelocity, farthest, &mPushed);
+    mFluid->moved(farthest, 0.0);
+    if (mPushed.empty()) return;
+    mFlags.assign(p.size(), 0);
+    size_t any = 0;
+    for (const uint32_t i : mPushed) {
+        mFlags[i] = inIntactRock(rock, p.x[i], p.y[i], p.z[i]);
+        any += mFlags[i];
+    }
+    if (any) mRemoved.squeezed += p.eraseFlagged(mFlags);
+}
+
+size_t JetCut::runWater(const RockModel& rock, const Vec3& pickVelocity) {
+    // Water steps until the clock is paid; the nozzle moves with the pick meanwhile.
+    const size_t pickFirst = mWall.size();
+    // Owing several steps (f near 1), the last one lands on the rock's step, so that the water
+    // and the rock share one clock exactly; owing less than that, the water takes whole steps.
+    const bool land = mOwed >= 2.0 * mLastStable;
+    double duration = 0;
+    size_t steps = 0;
+    std::array<double, 3> nozzleImpulse{0.0, 0.0, 0.0};
+    do {
+        mParticleSteps += double(mFluid->particles().size());
+        try {
+            mFluid->computeRates();
+        } catch (const std::runtime_error& e) {
+            throw NumericalError(std::string("water, ") + std::to_string(mFluid->particles().size()) +
+                                     " particles: " + e.what(),
+                                 rock.step, rock.time);
+        }
+        const std::array<double, 3> held = mNozzle->constrain(*mFluid);
+        mLastStable = mFluid->stableTimeStep();
+        if (!(mLastStable >= kCollapsedStep * mJetStep))
+            throw NumericalError(collapseReport(), rock.step, rock.time);
+        const double dt = land ? std::min(mLastStable, mOwed) : mLastStable;
+        for (size_t a = 0; a < 3; ++a) nozzleImpulse[a] += held[a] * dt;
+        // The pump cannot push against more than its pressure: the exit speed follows the
+        // back pressure, relaxed over the time sound takes to cross the jet twice.
+        mBackPressure +=
+            (mNozzle->backPressure(held) - mBackPressure) * std::min(1.0, dt / mBackPressureTime);
+        mNozzle->throttle(mBackPressure);
+        mSpeedTime += mNozzle->speed() * dt;
+        mFluid->advance(dt);
+        mRemoved.overpacked +=
+            mFluid->removeOverpacked(kMaxPacking, kThinning * mScene.water.particleSpacing);
+        mWall.accumulate(*mFluid, dt);
+        mPickWall.accumulate(*mFluid, pickFirst, dt);
+        mEmitted += mNozzle->emit(*mFluid, dt, pickVelocity);
+        removeCompressed();
+        mOwed -= dt;
+        duration += dt;
+        ++steps;
+    } while (mOwed > 0.0);
+    mWaterSteps += steps;
+    mWaterTime += duration;
+    // The mean load of these steps, held until the next water step.
+    mLoad.forceOnRock = mWall.loads(rock, duration, mLoads, mPore ? &mWet : nullptr);
+    if (mPore) {
+        // Self-equilibrated per cell: the force on the rock stays the wall's.
+        mPorePressure.loads(rock, mWet, mLoads);
+        mPoreCellsMax = std::max(mPoreCellsMax, mPorePressure.cells());
+        mPoreCellSum += mPorePressure.cells();
+        mPoreEffectiveMax = std::max(mPoreEffectiveMax, mPorePressure.maxEffective());
+    }
+    ++mBatches;
+    mLoad.forceOnPick = mPickWall.meanForce(duration);
+    for (size_t a = 0; a < 3; ++a) mLoad.forceOnNozzle[a] = nozzleImpulse[a] / duration;
+    return steps;
+}
+
+void JetCut::carryWithPick(double rockDt, const Vec3& pickVelocity) {
+    const double carry = (1.0 - mRate) * rockDt;
+    if (!(carry > 0.0)) return;
+    // The carry, and the rock's and the pick's walls over the whole step (the pick's wall is
+    // placed once per water batch: it moves f dt |v|, a micrometre, during a step). Water
+    // the carry would push into the rock stays at the rock.
+    const std::array<double, 3> d{pickVelocity[0] * carry, pickVelocity[1] * carry, pickVelocity[2] * carry};
+    mFluid->carry(d, rockDt);
+    mNozzle->shift(d);
+}
+
+void JetCut::removeStray(const Vec3& tip, const Vec3& pickVelocity) {
+    // The region of interest moves with the pick; water that leaves it is gone.
+    const Box region = waterRegion();
+    mRemoved.outside += mFluid->removeOutside(plus(tip, region.lo), plus(tip, region.hi));
+    // Water that has settled into a slow film far from the action carries no load worth its cost.
+    auto& p = mFluid->particles();
+    const Vec3 aim = plus(tip, mLayout.aim);
+    const double slow2 = std::pow(kSettledSpeed * mLayout.speed, 2),
+                 far2 = kSettledDistance * kSettledDistance;
+    mRemoved.settled += p.eraseWhere(
+        [&](size_t i) {
+            const double dx = p.x[i] - aim[0], dy = p.y[i] - aim[1], dz = p.z[i] - aim[2];
+            const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+            return v2 < slow2 && dx * dx + dy * dy + dz * dz > far2;
+        },
+        mFlags);
+    removeEscaped(tip, pickVelocity);
+}
+
+void JetCut::countLeaks(const RockModel& rock, const Vec3& tip) {
+    const double h = rock.dynamics.voxel;
+    const auto& p = mFluid->particles();
+    size_t inSteel = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+        inSteel += mPickWall.inSteel({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]},
+                                     mScene.water.particleSpacing);
+    mInPickMax = std::max(mInPickMax, inSteel);
+    // Water inside intact rock: in a live cell whose 26 neighbours are all live too, outside
+    // the pick's outline.
+    size_t inRock = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        if (mPickWall.inOutline({p.x[i] - tip[0], p.y[i] - tip[1], p.z[i] - tip[2]})) continue;
+        const Ijk c{int(std::floor(p.x[i] / h)), int(std::floor(p.y[i] / h)), int(std::floor(p.z[i] / h))};
+        bool intact = true;
+        for (int a = -1; a <= 1 && intact; ++a)
+            for (int b = -1; b <= 1 && intact; ++b)
+                for (int q = -1; q <= 1 && intact; ++q) intact = liveCell(rock, {c.i + a, c.j + b, c.k + q});
+        inRock += intact;
+    }
+    mInRockMax = std::max(mInRockMax, inRock);
 }
 
 } // namespace jetpick

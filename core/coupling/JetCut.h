@@ -52,7 +52,7 @@ Box jetWaterRegion(const JetLayout& layout, double depth);
 /// Half-size of the water's region around the aim point, m.
 constexpr double kJetRegion = 8e-3;
 
-/// The test for spray that cannot touch a solid again (JetCut::removedEscaped()).
+/// The test for spray that cannot touch a solid again (WaterRemovals::escaped).
 struct EscapeTest {
     Vec3 tip{}, pickVelocity{}; ///< the pick's tip (m) and velocity (m/s)
     Box region;                 ///< the water's region, relative to the tip
@@ -72,6 +72,31 @@ struct EscapeTest {
 /// (PickGeometry::segmentMayReach()). Returns how many.
 size_t escapedSpray(const sph::ParticleSet& p, const EscapeTest& test, std::vector<uint8_t>& escaped);
 
+/// The water particles a cut has removed, by rule (JetCut::removed()): each rule flags particles and
+/// erases them (sph::ParticleSet::eraseWhere()), and every particle the nozzle made is either live
+/// or counted here once.
+struct WaterRemovals {
+    /// Out of the region of interest (jetWaterRegion(), moving with the pick).
+    size_t outside = 0;
+    /// Settled into a slow film: slower than 2 % of the free jet, farther than 4 mm from the aim point.
+    size_t settled = 0;
+    /// Put in the rock by the pick's push: caught between the two.
+    size_t squeezed = 0;
+    /// Compressed far beyond any impact of this jet (denser than behind a shock at four times the
+    /// free jet's speed, JetCut::compressedDensity()): water trapped in a closing gap the cells
+    /// cannot resolve, on its way to the Grueneisen form's pole (D = 0 at 2.15 rho0), where its
+    /// pressure and sound speed diverge.
+    size_t compressed = 0;
+    /// Packed tighter than resolved water can be (sph::WcsphFluid::removeOverpacked()): pushed
+    /// together in a closing gap by the stops, the carry and the pick's push.
+    size_t overpacked = 0;
+    /// Spray that has left every solid for good (escapedSpray()): rising clear of the rock, free
+    /// of pressure, on a path that leaves the region clear of the pick.
+    size_t escaped = 0;
+
+    size_t total() const { return outside + settled + squeezed + compressed + overpacked + escaped; }
+};
+
 class JetCut {
   public:
     /// For the scene's jet (mode != "none") on a pick whose tip starts at `tip`.
@@ -80,8 +105,11 @@ class JetCut {
     JetCut& operator=(const JetCut&) = delete;
 
     /// Advances the water over one rock step of the rock's dt with the pick moving at `pickVelocity`
-    /// (m/s) from tip position `tip`, and appends its load to rock.nodeLoads. `rockChanged` says
-    /// that the rock's cells were renumbered (a new window) since the last call.
+    /// (m/s) from tip position `tip`, and merges its load into rock.nodeLoads (one load per node;
+    /// the caller clears them once per rock step, before the pick's and the water's loads are added).
+    /// `rockChanged` says that the rock's cells were renumbered (a new window) since the last call.
+    /// The phases, in order: the walls (when the water steps), the pick's push, the water's steps,
+    /// the load, the carry, the removal of stray water, the leak counts.
     JetStepReport step(RockModel& rock, const Vec3& tip, const Vec3& pickVelocity, bool rockChanged);
 
     const JetLayout& layout() const { return mLayout; }
@@ -96,24 +124,8 @@ class JetCut {
     /// The most water particles found inside intact rock (a live cell among 26 live ones, outside the
     /// pick's outline), sampled likewise: water that went through the rock's wall.
     size_t particlesInRockMax() const { return mInRockMax; }
-    /// Particles removed so far: out of the region of interest, and settled into a slow film
-    /// (slower than 2 % of the free jet, farther than 4 mm from the aim point).
-    size_t removedOutside() const { return mRemovedOutside; }
-    size_t removedSettled() const { return mRemovedSettled; }
-    /// Particles removed because the pick's push put them in the rock: caught between the two.
-    size_t removedSqueezed() const { return mRemovedSqueezed; }
-    /// Particles removed because the water around them was packed tighter than resolved water can
-    /// be (sph::WcsphFluid::removeOverpacked()): pushed together in a closing gap by the stops,
-    /// the carry and the pick's push.
-    size_t removedOverpacked() const { return mRemovedOverpacked; }
-    /// Particles removed as spray that has left every solid for good (removeEscaped()): rising
-    /// clear of the rock, free of pressure, on a path that leaves the region clear of the pick.
-    size_t removedEscaped() const { return mRemovedEscaped; }
-    /// Particles removed because they were compressed far beyond any impact of this jet (denser
-    /// than behind a shock at four times the free jet's speed, compressedDensity()): water
-    /// trapped in a closing gap the cells cannot resolve, on its way to the Grueneisen form's pole
-    /// (D = 0 at 2.15 rho0), where its pressure and sound speed diverge.
-    size_t removedCompressed() const { return mRemovedCompressed; }
+    /// The particles removed so far, by rule.
+    const WaterRemovals& removed() const { return mRemoved; }
     double compressedDensity() const { return mCompressedDensity; } ///< kg/m^3
     /// The largest water density of any step, before the removal above, kg/m^3.
     double densityMax() const { return mDensityMax; }
@@ -136,10 +148,24 @@ class JetCut {
     double poreCellsMean() const { return mBatches ? double(mPoreCellSum) / double(mBatches) : 0.0; }
 
   private:
+    /// Phase 1: the rock's wall rebuilt or followed, the pick's wall placed, the rock's top.
+    void placeWalls(const RockModel& rock, const Vec3& tip, const Vec3& pickVelocity, bool rockChanged);
+    /// Phase 2: the water at the pick's face goes ahead of it; what lands in the rock is squeezed
+    /// out of the closing gap (WaterRemovals::squeezed).
+    void pushAheadOfPick(const RockModel& rock, const Vec3& tip, const Vec3& pickVelocity);
+    /// Phase 3: water steps until the clock is paid, then their mean load is held (mLoad, mLoads).
+    /// Returns the number of water steps taken.
+    size_t runWater(const RockModel& rock, const Vec3& pickVelocity);
+    /// Phase 5: the rest of the rock step's travel carries the water field along with the pick.
+    void carryWithPick(double rockDt, const Vec3& pickVelocity);
+    /// Phase 6: water out of the region, settled water and escaped spray are removed.
+    void removeStray(const Vec3& tip, const Vec3& pickVelocity);
+    /// Phase 7 (every 16th step): the water inside the pick's steel and inside intact rock.
+    void countLeaks(const RockModel& rock, const Vec3& tip);
     void rebuildWall(const RockModel& rock, const Vec3& tip);
-    /// Removes the water denser than compressedDensity() (see removedCompressed()).
+    /// Removes the water denser than compressedDensity() (WaterRemovals::compressed).
     void removeCompressed();
-    /// Removes the spray that cannot touch a solid again (see removedEscaped()): escapedSpray()
+    /// Removes the spray that cannot touch a solid again (WaterRemovals::escaped): escapedSpray()
     /// with `clear` a support and a spacing over the rock's highest wall particle and the virgin
     /// surface, the rise kEscapeRise of the free jet's speed, the pressure kEscapePressure of its
     /// stagnation pressure, and the margin a support and a spacing.
@@ -163,9 +189,9 @@ class JetCut {
     size_t mEroded = ~size_t(0);
     double mWallTipX = -1e30;
     double mParticleSteps = 0;
-    size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mRemovedOutside = 0,
-           mRemovedSettled = 0, mEmitted = 0, mPushedByPick = 0, mRemovedSqueezed = 0, mRemovedCompressed = 0,
-           mRemovedOverpacked = 0, mRemovedEscaped = 0;
+    size_t mPeak = 0, mWaterSteps = 0, mInPickMax = 0, mInRockMax = 0, mCalls = 0, mEmitted = 0,
+           mPushedByPick = 0;
+    WaterRemovals mRemoved;
     double mRockTop = 0; ///< the highest rock wall particle's z plus half a spacing, m (at least 0)
     double mCompressedDensity = 0, mDensityMax = 0;
     std::vector<uint8_t> mFlags;   ///< scratch: particles to remove

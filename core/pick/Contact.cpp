@@ -41,7 +41,6 @@ void PickContact::refresh(const RockModel& m, const Vec3& tip, double surfaceZ, 
 }
 
 Vec3 PickContact::apply(RockModel& m, const Vec3& tip, const Vec3& velocity) {
-    m.nodeLoads.clear();
     mInContact = 0;
     mDeepest = 0;
     const double h = m.dynamics.voxel, nodeShare = m.cellMass / 8.0;

@@ -40,8 +40,9 @@ class PickContact {
     /// height `surfaceZ + reach` whose distance from the surface is below `reach`.
     void refresh(const RockModel& rock, const Vec3& tip, double surfaceZ, double reach);
 
-    /// Sets rock.nodeLoads to the contact forces for the pick at `tip` moving at `velocity`, from
-    /// the rock's current displacements and velocities. Returns the force on the pick, N.
+    /// Appends to rock.nodeLoads the contact forces for the pick at `tip` moving at `velocity`, from
+    /// the rock's current displacements and velocities (one load per node in contact; the caller
+    /// clears rock.nodeLoads once per rock step). Returns the force on the pick, N.
     Vec3 apply(RockModel& rock, const Vec3& tip, const Vec3& velocity);
 
     size_t candidates() const { return mCandidates.size(); }

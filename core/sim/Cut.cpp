@@ -220,6 +220,8 @@ void CutSimulation::step() {
 
     RockModel& m = *mRock;
     const Vec3 velocity = {mSpeed, 0.0, 0.0};
+    // This step's loads on the rock's nodes: the pick's contact, then the water's merged into them.
+    m.nodeLoads.clear();
     const Vec3 onPick = mContact->apply(m, tip(), velocity);
     mSeconds.pick += since(t);
     JetStepReport jet;

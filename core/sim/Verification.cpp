@@ -357,7 +357,7 @@ const StabilityCase kJetStability[] = {
          s.water.particleSpacing = std::min(s.water.particleSpacing, s.rock.voxelSize / 2.0);
      }},
     // The case that once ran water trapped under the pick into the Grueneisen pole (JetCut.h,
-    // removedCompressed()).
+    // WaterRemovals::compressed).
     {"stability-jet-coupling1",
      "the water on the rock's whole time (coupling rate 1), JFP at l = 5 mm, 60 MPa", kStabilityDepth,
      [](SceneDesc& s) {

@@ -62,6 +62,20 @@ struct ParticleSet {
         for (std::vector<double>* f : fields()) f->resize(kept);
         return n - kept;
     }
+
+    /// Removes the particles i for which flag(i) is true, keeping the order of the others: the one
+    /// shape of every removal rule. `flags` is reused storage. Returns the number removed.
+    template <class Flag>
+    size_t eraseWhere(Flag flag, std::vector<uint8_t>& flags) {
+        const size_t n = size();
+        flags.assign(n, 0);
+        size_t any = 0;
+        for (size_t i = 0; i < n; ++i) {
+            flags[i] = flag(i) ? 1 : 0;
+            any += flags[i];
+        }
+        return any ? eraseFlagged(flags) : 0;
+    }
 };
 
 } // namespace jetpick::sph
