@@ -11,11 +11,15 @@ add_library(jetpick_core
   pick/Contact.cpp
   pick/PickGeometry.cpp
   rock/Band.cpp
-  rock/RockModel.cpp
+  rock/RockBuild.cpp
+  rock/RockEnergy.cpp
+  rock/RockErosion.cpp
+  rock/RockStep.cpp
   rock/VoxelIndex.cpp
   sim/Bench.cpp
   sim/JetPlate.cpp
   sim/Cut.cpp
+  sim/RunSummary.cpp
   sim/CutReport.cpp
   scene/Fidelity.cpp
   scene/ParamTable.cpp

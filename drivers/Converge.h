@@ -1,6 +1,6 @@
 #pragma once
 // `jetpick converge`: a scene at a ladder of fidelities, each level's quantities against the
-// finest level's, and what each level costs (DESIGN §4, §5).
+// finest level's, and what each level costs (docs/interface.md; docs/theory.md §7).
 //
 // The folder holds `scenes/NAME.toml` and `runs/NAME/` for every run (NAME is `LEVEL-rK`, with
 // `LEVEL-rK-alone` beside it for the pick-alone twin when the scene has a jet), `converge.csv`

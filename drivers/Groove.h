@@ -1,6 +1,6 @@
 #pragma once
 // `jetpick groove RUN_DIR... [--out DIR]`: the mean groove cross-sections of several cut runs side
-// by side (DESIGN §4): `grooves.csv` (run, width, depth, area, removed volume and how many separate
+// by side (docs/interface.md): `grooves.csv` (run, width, depth, area, removed volume and how many separate
 // grooves the mean cross-section has), `groove_profiles.csv` (every run's profile, long format) and,
 // when matplotlib is present, `grooves.png` drawn by tools/plot_grooves.py.
 //

@@ -2,6 +2,7 @@
 // What the run drivers share: exit codes, the run folder context and the JSON of common records.
 
 #include "SceneFile.h"
+#include "SummaryFile.h"
 #include "rock/RockModel.h"
 #include "scene/SceneDesc.h"
 
@@ -11,8 +12,6 @@
 #include <string>
 
 namespace jetpick::driver {
-
-using json = nlohmann::ordered_json;
 
 enum Exit { kOk = 0, kVerifyFailed = 1, kBadInput = 2, kNumerical = 3, kIo = 4 };
 
@@ -44,24 +43,13 @@ inline std::string isoTime(std::chrono::system_clock::time_point t) {
     return buf;
 }
 
-inline json energyJson(const EnergyAccount& e) {
-    return {{"external_work_J", e.externalWork},
-            {"internal_J", e.internal},
-            {"kinetic_J", e.kinetic},
-            {"dissipated_J", e.dissipated()},
-            {"eroded_J", e.eroded},
-            {"frozen_J", e.frozen},
-            {"boundary_springs_J", e.springs},
-            {"balance_error_rel", e.balanceErrorRel()},
-            {"plastic_and_crack_J", e.plasticCrack},
-            {"bulk_viscosity_J", e.viscous},
-            {"boundary_absorbed_J", e.boundary}};
-}
-
 /// Stamps the end time into the manifest and writes it (before the summary, which comes last).
 void writeFinalManifest(RunContext& ctx);
 
 /// Runs a "cut" scene into the context's folder; returns the exit code.
 int runCut(const SceneDesc& scene, RunContext& ctx);
+
+/// Runs a "specimen" scene into the context's folder; returns the exit code.
+int runSpecimen(const SceneDesc& scene, RunContext& ctx);
 
 } // namespace jetpick::driver

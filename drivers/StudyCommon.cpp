@@ -72,17 +72,6 @@ std::map<std::string, std::string> runChildren(const std::vector<ChildRun>& chil
     return failures;
 }
 
-SceneDesc resolveScene(const SceneDesc& base, const std::vector<std::string>& sets,
-                       const std::string& fidelity) {
-    SceneDesc scene = base;
-    for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
-    if (!fidelity.empty()) {
-        applyFidelity(scene, fidelity);
-        for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
-    }
-    return scene;
-}
-
 std::string selfExecutable() {
     try {
         return std::filesystem::canonical("/proc/self/exe").string();

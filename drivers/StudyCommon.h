@@ -24,12 +24,6 @@ struct ChildRun {
 /// child unless `quiet`. Returns the failures: name -> "failed (exit N, see LOG)".
 std::map<std::string, std::string> runChildren(const std::vector<ChildRun>& children, int jobs, bool quiet);
 
-/// A scene with the preset applied the way `jetpick run` applies it: overrides, the preset from
-/// the resulting depth ("" for none), the overrides again (so an explicit resolution knob wins).
-/// Throws InputError for a bad override.
-SceneDesc resolveScene(const SceneDesc& base, const std::vector<std::string>& sets,
-                       const std::string& fidelity);
-
 /// This program's own path, for running it again as a child.
 std::string selfExecutable();
 

@@ -1,6 +1,6 @@
 #pragma once
 // `jetpick sweep`: a parameter study from a sweep file (io/SweepFile.h), one `jetpick run` process
-// per run (DESIGN §4).
+// per run (docs/interface.md).
 //
 // The sweep folder holds `index.csv` (one row per run: its name, kind, swept values and its
 // pick-alone baseline), `scenes/NAME.toml` (the run's scene: base scene and overrides, resolved),

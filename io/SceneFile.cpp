@@ -1,6 +1,7 @@
 #include "SceneFile.h"
 
 #include "InputText.h"
+#include "scene/Fidelity.h"
 #include "scene/ParamTable.h"
 #include "scene/SceneError.h"
 #include "sim/SceneCheck.h"
@@ -200,6 +201,17 @@ void applyOverride(SceneDesc& scene, const std::string& assignment, int index) {
                              "': " + std::string(e.description()));
     }
     assign(scene, *p, *t.get("v"), origin, 0);
+}
+
+SceneDesc resolveScene(const SceneDesc& base, const std::vector<std::string>& sets,
+                       const std::string& fidelity) {
+    SceneDesc scene = base;
+    for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
+    if (!fidelity.empty()) {
+        applyFidelity(scene, fidelity);
+        for (size_t i = 0; i < sets.size(); ++i) applyOverride(scene, sets[i], int(i) + 1);
+    }
+    return scene;
 }
 
 void validateScene(const SceneDesc& s, const std::string& origin) {

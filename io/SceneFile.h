@@ -35,6 +35,12 @@ SceneDesc parseSceneText(const std::string& text, const std::string& name);
 /// of the override on the command line, for messages. Throws InputError.
 void applyOverride(SceneDesc& scene, const std::string& assignment, int index);
 
+/// The scene a run resolves: `base` with the overrides, the preset from the resulting depth ("" for
+/// none; scene/Fidelity.h), then the overrides again, so that an explicit resolution knob wins.
+/// Throws InputError for a bad override and std::invalid_argument for an unknown preset.
+SceneDesc resolveScene(const SceneDesc& base, const std::vector<std::string>& sets,
+                       const std::string& fidelity);
+
 /// Checks relations between keys that the per-key ranges cannot (e.g. the specimen holds at least
 /// one cell). `origin` names the source in messages. Throws InputError.
 void validateScene(const SceneDesc& scene, const std::string& origin);

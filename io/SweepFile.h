@@ -1,5 +1,6 @@
 #pragma once
-// Sweep files (TOML): a parameter study as lists or ranges of scene keys (DESIGN §4, `jetpick sweep`).
+// Sweep files (TOML): a parameter study as lists or ranges of scene keys (docs/interface.md, `jetpick
+// sweep`).
 //
 //   scene = "base.toml"        # optional base scene, relative to the sweep file
 //   combine = "product"        # every combination (default), or "list": run k takes entry k of each

@@ -19,13 +19,7 @@ add_executable(jetpick_tests
   test_sweep.cpp
   test_verify.cpp
 )
-target_link_libraries(jetpick_tests PRIVATE jetpick_core jetpick_io jetpick_warnings Catch2::Catch2
-                      nlohmann_json::nlohmann_json fmt::fmt)
-# The groove overlay's profile logic and the converge ladder's depths are tested directly from the
-# drivers' sources.
-target_include_directories(jetpick_tests PRIVATE ${CMAKE_SOURCE_DIR}/drivers)
-target_sources(jetpick_tests PRIVATE ${CMAKE_SOURCE_DIR}/drivers/Groove.cpp ${CMAKE_SOURCE_DIR}/drivers/Converge.cpp
-                                     ${CMAKE_SOURCE_DIR}/drivers/StudyCommon.cpp)
+target_link_libraries(jetpick_tests PRIVATE jetpick_drivers jetpick_warnings Catch2::Catch2)
 target_compile_definitions(jetpick_tests PRIVATE JETPICK_BINARY="$<TARGET_FILE:jetpick>"
                                                  JETPICK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                  JETPICK_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")

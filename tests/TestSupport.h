@@ -16,7 +16,7 @@
 
 namespace jetpick::test {
 
-/// The study's sandstone with the DESIGN defaults (phi 35, psi 5, sigma_t 3 MPa, G_f 20 J/m^2).
+/// The study's sandstone with the defaults of docs/theory.md §1 (phi 35, psi 5, sigma_t 3 MPa, G_f 20 J/m^2).
 inline RockMaterial studyRock(double voxel = 0.5e-3) {
     return makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20.0, 35.0, 5.0, 0.2, 0.01, 0.99, 0.2,
                             voxel);

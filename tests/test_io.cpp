@@ -201,7 +201,7 @@ TEST_CASE("a cut's run folder: force history, groove files and the summary's cut
     CHECK(s.contains("specific_energy_MJ_per_m3"));
     CHECK(s["pick"]["speed_up"].get<double>() == 300.0);
     CHECK(s["pick"].contains("kinetic_to_internal"));
-    // The timing of DESIGN §4: each module's seconds within the run's, no water without a jet.
+    // The timing of docs/interface.md: each module's seconds within the run's, no water without a jet.
     const auto& t = s["timing"];
     const auto& mod = t["per_module_s"];
     CHECK(mod["rock"].get<double>() > 0);

@@ -22,7 +22,7 @@ Sym6 randomStress(std::mt19937& rng, double scale) {
 
 } // namespace
 
-TEST_CASE("Drucker-Prager constants match DESIGN section 1", "[material]") {
+TEST_CASE("Drucker-Prager constants match docs/theory.md section 2.3", "[material]") {
     const RockMaterial m = studyRock();
     CHECK(m.beta == Approx(0.1815).epsilon(1e-3));
     CHECK(m.kappa0 == Approx(14.84e6).epsilon(1e-3));

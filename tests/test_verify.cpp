@@ -42,7 +42,8 @@ TEST_CASE("the water EOS and water hammer verifications pass", "[verify][sph]") 
 
 TEST_CASE("jetpick verify --stability: the quick subset completes, NaN-free, within the energy balance",
           "[verify][stability][cli]") {
-    // The stiff and extreme cases of DESIGN §7 report their outcome, energy balance and smallest step.
+    // The stiff and extreme cases of docs/theory.md §9 report their outcome, energy balance and smallest
+    // step.
     const std::string out =
         capture(std::string(JETPICK_BINARY) +
                 " verify --stability stability-pick-depth0.5 stability-pick-phi60 --json");
@@ -62,7 +63,7 @@ TEST_CASE("jetpick verify --stability: the quick subset completes, NaN-free, wit
     size_t listed = 0;
     for (const auto& c : verificationCases()) listed += c.name.rfind("stability-", 0) == 0;
     CHECK(stabilityCases().size() == listed);
-    // DESIGN §7's nine pick and three jet cases, the coupling-rate case and the speed-up-100 case.
+    // docs/theory.md §9's nine pick and three jet cases, the coupling-rate case and the speed-up-100 case.
     CHECK(listed == 14);
 }
 

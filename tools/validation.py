@@ -696,7 +696,7 @@ def report(run_dir, report_path, ref_path):
         L += [f"- Trend {i} ({status}): {why}"]
     if st.done and max(len(v) for v in st.cases.values()) == 1:
         L += ["", "One run per case: a decrease rate from one pair of coarse cuts scatters by about ten points (the "
-              "ensembles in `docs/decisions.md`), and by more on short cuts at large depth, so a mark that rests on a "
+              "ensembles in `docs/decisions/converge.md`), and by more on short cuts at large depth, so a mark that rests on a "
               "smaller difference is not resolved; `--repeats 3` gives the standard errors."]
     count = sum(1 for t in tr if t[2] == REPRODUCED)
     measured = sum(1 for t in tr if t[2] != NOT_MEASURED)
@@ -756,7 +756,7 @@ def report(run_dir, report_path, ref_path):
     L += table(["key", "value", "what", "chosen on", "kind"],
                [[f"`{e['key']}`", value(e["key"]), e["what"], e["fitted_to"], e["kind"]] for e in ref["calibration"]["entries"]])
     L += ["", "No parameter was fitted to a jet case's decrease rate. The presets' knobs (voxel, water spacing, speed-up, "
-          "coupling rate, band) are listed in `docs/decisions.md` (\"Fidelity presets and the default scene\") and "
+          "coupling rate, band) are listed in `docs/decisions/fidelity-presets.md` and "
           "their error against run time in the README (\"Error against run time\").", ""]
     L += ["## 8. Where jetpick and the study part", ""]
     preamble, notes = findings(os.path.join(os.path.dirname(os.path.abspath(ref_path)), "findings.md"))

@@ -1,5 +1,5 @@
 #pragma once
-// What a cut reports (DESIGN §4): the steady part of the force history, its statistics, the mean
+// What a cut reports (docs/theory.md §6): the steady part of the force history, its statistics, the mean
 // groove cross-section and the specific energy. Pure functions of the recorded history and the
 // removed cells.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Welch power spectral density of force histories against travel (DESIGN §4, `jetpick spectrum`).
+// Welch power spectral density of force histories against travel (docs/theory.md §6, `jetpick spectrum`).
 //
 // The signals are resampled uniformly in travel (linear interpolation at `samples` points over
 // [from, to]), cut into segments of `segment` samples that overlap by `overlap`, each segment's mean

@@ -11,7 +11,7 @@
 // Why the width follows the register: the cell kernel keeps some twenty lane values live (the
 // velocity-gradient and hourglass sums, the stress, the strain increment). Eight doubles on AVX2
 // are two registers each, and the kernel spilled most of them to the stack on every group; four
-// lanes halve what is live (docs/decisions.md, "Lane width").
+// lanes halve what is live (docs/decisions/column-order-lanes.md).
 
 #include <cmath>
 #include <cstdint>
@@ -213,7 +213,7 @@ template <class T>
 /// 1/sqrt(x) for x > 0. With AVX-512 the hardware estimate (relative error 2^-14) and two Newton
 /// steps, which leaves the last bit or two of a double and avoids the divide unit, which otherwise
 /// bounds the particle loops. Otherwise a division by the square root: with AVX2 the
-/// single-precision estimate and three Newton steps were slower (docs/decisions.md, "Lane width").
+/// single-precision estimate and three Newton steps were slower (docs/decisions/column-order-lanes.md).
 [[gnu::always_inline]] inline double rsqrt(double x) {
     return 1.0 / std::sqrt(x);
 }

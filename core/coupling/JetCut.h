@@ -1,6 +1,6 @@
 #pragma once
 // The water jet in a cut: SPH water from a nozzle fixed to the pick, the rock's exposed surface as
-// its wall, and the water's load on the rock (DESIGN §2.3).
+// its wall, and the water's load on the rock (docs/theory.md §5).
 //
 // Coupling in time. The water needs a step about ten times shorter than the rock's. For every rock
 // step of dt the water owes f dt of its own time (f = `jet.coupling_rate`) and takes steps while it
@@ -18,7 +18,7 @@
 // full force, and its laws have no time in them; but the rock's dynamics do: the damage the jet
 // does to a point grows with the rock's time under it (cracked cells opening, eroding, the next
 // layer taking the load). So the jet's effect shrinks with the speed-up, which nothing scales;
-// measured in docs/decisions.md ("The jet's exposure"): not converged between 300 and 30.
+// measured in docs/decisions/jet-exposure.md: not converged between 300 and 30.
 //
 // The pick is a wall for the water as well (coupling/PickWall.h): the water's force on it is part
 // of the pick force. The nozzle's thrust is not: the pump, not the pick, accelerates the water.

@@ -1,7 +1,7 @@
 #pragma once
-// Where the jet leaves and where it hits, for each placement (DESIGN §1 table), from the pick's own
-// geometry. Positions are relative to the pick tip (the lowest point of the nose); the virgin rock
-// surface is at z = +d over the tip.
+// Where the jet leaves and where it hits, for each placement (docs/theory.md §1, the table of modes), from
+// the pick's own geometry. Positions are relative to the pick tip (the lowest point of the nose); the virgin
+// rock surface is at z = +d over the tip.
 //
 // Reference point P0: the point of the virgin surface straight ahead of the tip where a vertical
 // jet just clears the pick's front (rake) face, by `kClearance`. The front face leans back by
@@ -16,7 +16,7 @@
 //   JRP  the jet leaves the pick's clearance (under) face `standoff` behind the tip, bored through
 //        the pick, and is aimed at the tip: a jet from behind the pick that is not bored through it
 //        cannot reach the tip, because the pick fills the space behind its tip above a 5 degree
-//        clearance (see docs/decisions.md). l is unused.
+//        clearance (see docs/decisions/jet-layouts.md). l is unused.
 // For JFP and JSP the nozzle sits `standoff` from the aim point along the jet. A layout whose jet
 // would pass through the pick on its way is refused.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The pick as a wall for the water (DESIGN §2.3): the water that meets the pick's faces presses on
+// The pick as a wall for the water (docs/theory.md §5): the water that meets the pick's faces presses on
 // the pick, equal and opposite, and does not flow through the steel.
 //
 // Wall particles fill the pick on a cubic lattice of the water's spacing, aligned with the tip,

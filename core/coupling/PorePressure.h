@@ -1,5 +1,5 @@
 #pragma once
-// Pore pressure (DESIGN §2.1, optional, `jet.pore_pressure`): the jet's water enters the cracks of
+// Pore pressure (docs/theory.md §2.5, optional, `jet.pore_pressure`): the jet's water enters the cracks of
 // the rock it wets and pushes their walls apart, the way a water jet fractures rock below its
 // compressive strength (hydraulic fracturing).
 //

@@ -1,6 +1,6 @@
 #pragma once
-// The rock's exposed surface as a wall for the water, and the water's load on the rock (DESIGN
-// §2.3, jet-rock coupling).
+// The rock's exposed surface as a wall for the water, and the water's load on the rock
+// (docs/theory.md §5, the coupling).
 //
 // Wall particles fill the live cells on a sub-lattice of the cell, n = round(h / dx) points a
 // side, keeping the points within `reach` (one kernel support) of the rock's surface: the nearest

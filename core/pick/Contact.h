@@ -1,6 +1,6 @@
 #pragma once
 // Node-to-surface penalty contact of the rigid pick with the rock, with Coulomb friction
-// (DESIGN §2.2).
+// (docs/theory.md §3).
 //
 // A rock node at x = X + u with signed distance phi < 0 from the pick surface gets
 //   normal force  k (-phi) n                         (n the pick's outward normal),

@@ -1,5 +1,5 @@
 #pragma once
-// The pick as an analytic solid of revolution (DESIGN §2.2): spherical nose, carbide cone, steel
+// The pick as an analytic solid of revolution (docs/theory.md §3): spherical nose, carbide cone, steel
 // body cone, shank. Signed distance and outward normal in closed form.
 //
 // Profile (meridian half-plane): t along the pick axis from the nose-sphere centre C towards the

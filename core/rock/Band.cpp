@@ -101,4 +101,38 @@ void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind, 
         if (!g.nodes.empty()) m.velocityBoundaries.push_back(std::move(g));
 }
 
+namespace {
+
+/// The energy a spring stores at its node's displacement, J.
+double springEnergy(const RockModel& r, const Dashpot& dp) {
+    const double u[3] = {r.ux[dp.node], r.uy[dp.node], r.uz[dp.node]};
+    double e = 0;
+    for (int i = 0; i < 3; ++i) e += 0.5 * dp.k[i] * (u[i] - dp.rest[i]) * (u[i] - dp.rest[i]);
+    return e;
+}
+
+} // namespace
+
+WindowSprings windowSprings(const RockModel& m) {
+    WindowSprings s;
+    for (const Dashpot& dp : m.dashpots) s.byNode[ijkKey(m.topology.nodeIjk[dp.node])] = dp;
+    for (const Dashpot& dp : m.dashpots) s.stored += springEnergy(m, dp);
+    return s;
+}
+
+void moveBandBoundary(RockModel& m, const CutBand& b, const std::string& kind, double springDistance,
+                      const WindowSprings& before) {
+    m.energy.springs -= before.stored; // given back below for the springs that stay
+    m.energy.frozen += before.stored;
+    applyBandBoundary(m, b, kind, springDistance);
+    for (Dashpot& dp : m.dashpots) {
+        const auto it = before.byNode.find(ijkKey(m.topology.nodeIjk[dp.node]));
+        if (it == before.byNode.end()) continue;
+        for (int i = 0; i < 3; ++i) dp.rest[i] = it->second.rest[i];
+        const double stored = springEnergy(m, dp);
+        m.energy.springs += stored;
+        m.energy.frozen -= stored;
+    }
+}
+
 } // namespace jetpick

@@ -1,6 +1,6 @@
 #pragma once
 // The active band of a linear cut: only the cells a cut at depth d along x can reach exist, not the
-// whole experimental block (DESIGN §2.1). Its faces are either faces of the real block (free
+// whole experimental block (docs/theory.md §2.1). Its faces are either faces of the real block (free
 // surfaces; the bottom rests on the rig and is fixed) or truncation faces inside the block, which get
 // the scene's boundary: Lysmer dashpots (absorbing) or fixed nodes.
 //
@@ -11,6 +11,7 @@
 
 #include <array>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace jetpick {
@@ -55,5 +56,20 @@ std::vector<Ijk> bandCells(const CutBand& band);
 /// Replaces any boundary conditions set before.
 void applyBandBoundary(RockModel& rock, const CutBand& band, const std::string& kind,
                        double springDistance = 0.0);
+
+/// The springs of a window's faces as they stand before the window moves: each by its node's
+/// coordinate (ijkKey()), and the energy they store, J.
+struct WindowSprings {
+    std::unordered_map<uint64_t, Dashpot> byNode;
+    double stored = 0;
+};
+WindowSprings windowSprings(const RockModel& rock);
+
+/// The boundary of a window that moved (`rock` rebuilt by rebuildRockModel() from the window whose
+/// springs were `before`): applyBandBoundary(), and the springs on nodes that stay on a face keep
+/// their rest positions. The energy books follow: what the springs stored before leaves with the
+/// window (from energy.springs to energy.frozen), and what the springs that stay store comes back.
+void moveBandBoundary(RockModel& rock, const CutBand& band, const std::string& kind, double springDistance,
+                      const WindowSprings& before);
 
 } // namespace jetpick

@@ -3,7 +3,7 @@
 // non-associated flow, apex return and cohesion softening, and a Rankine tension cutoff with
 // crack-band softening. Small strain, tension positive, stresses in Pa.
 //
-// Drucker-Prager (DESIGN §1): F = beta I1 + sqrt(J2) - kappa, plane-strain match
+// Drucker-Prager (docs/theory.md §2.3): F = beta I1 + sqrt(J2) - kappa, plane-strain match
 //   beta = tan(phi) / sqrt(9 + 12 tan^2 phi),
 // with kappa calibrated so that uniaxial compression yields at the UCS:
 //   kappa0 = UCS (1/sqrt(3) - beta).
@@ -18,7 +18,7 @@
 // Tensile damage D_t = k / eps_f.
 //
 // The two surfaces are enforced by alternating returns (each a closest-point projection in the
-// energy norm) until both hold; see docs/decisions.md.
+// energy norm) until both hold; see docs/decisions/dp-rankine-returns.md.
 //
 // All functions are pure, inline and thread-safe: they are called from the element loop.
 

@@ -22,6 +22,14 @@ struct Ijk {
 
 constexpr uint32_t kNoIndex = 0xffffffffu;
 
+/// A 64-bit key of a coordinate with |i|, |j|, |k| below 2^20 (21 bits each), for hashing and sorting.
+inline uint64_t ijkKey(const Ijk& c) {
+    const auto u = [](int32_t v) {
+        return static_cast<uint64_t>(static_cast<uint32_t>(v + (1 << 20))) & 0x1fffffu;
+    };
+    return (u(c.i) << 42) | (u(c.j) << 21) | u(c.k);
+}
+
 /// Every cell of the box lo <= (i, j, k) < hi, k fastest.
 std::vector<Ijk> boxCells(const Ijk& lo, const Ijk& hi);
 

@@ -1,5 +1,5 @@
 #pragma once
-// Fidelity presets (DESIGN §5): the resolution knobs of a cut, set from the cutting depth d and
+// Fidelity presets (docs/theory.md §7): the resolution knobs of a cut, set from the cutting depth d and
 // the jet radius R so that one name means the same accuracy at every depth.
 //
 //   level     voxel   water spacing          pick speed-up   coupling rate   band

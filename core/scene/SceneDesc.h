@@ -4,7 +4,7 @@
 // The defaults here are the only place a default value lives. The parameter table
 // (ParamTable.h) maps each member to its scene key, file unit, range and doc line; the reader,
 // `--set`, `jetpick scene --print-defaults` and the docs are all driven from that table.
-// Values come from DESIGN.md §1: the reference study's inputs (Liu et al. 2015) and the defaults
+// Values come from docs/theory.md §1: the reference study's inputs (Liu et al. 2015) and the defaults
 // for what the study does not give.
 
 #include <string>
@@ -27,7 +27,7 @@ struct RockDesc {
     double erosionDamage = 0.99;          ///< erode when tensile damage reaches this, -
     double erosionPlasticStrain = 0.2;    ///< erode when equivalent plastic strain reaches this, -
     /// A cracked cell erodes only once its crack strain also reaches this (0: at erosionDamage alone), -.
-    /// Calibrated on the pick-alone cut with the springs at 8 d (docs/decisions.md, "The band's springs").
+    /// Calibrated on the pick-alone cut with the springs at 8 d (docs/decisions/band-springs-8d.md).
     double erosionCrackStrain = 0.07;
     /// In a cut, the cell edge (in cutting depths) at which erosionCrackStrain holds: a cell of edge h
     /// erodes at the crack opening erosionCrackStrain * erosionReferenceDepths * d, i.e. at the crack
@@ -47,11 +47,11 @@ struct RockDesc {
     /// Distance R of the boundary springs k = alpha G A / R at the band's and the window's faces, in
     /// cutting depths; 0: the band's margin (bandDepths). 8 d stands for the rock beyond a narrow band
     /// (a 2 d band with it is within 5-7 % of a 5 d band at d = 5 and 10 mm, 17 % above it at 20 mm;
-    /// docs/decisions.md, "The band's springs").
+    /// docs/decisions/band-springs-8d.md).
     double springDepths = 8.0;
 };
 
-/// Pick: rigid cemented-carbide cone (DESIGN §1 and §2.2).
+/// Pick: rigid cemented-carbide cone (docs/theory.md §1 and §3).
 struct PickDesc {
     double density = 14600.0;         ///< kg/m^3
     double youngsModulus = 600.0e9;   ///< Pa
@@ -95,7 +95,7 @@ struct WaterDesc {
     bool wallCulling = true;            ///< only the wall particles near the water take part
 };
 
-/// Water jet and its placement (DESIGN §1 table of modes).
+/// Water jet and its placement (docs/theory.md §1, the table of modes).
 struct JetDesc {
     std::string mode = "JCP";           ///< "none", "JCP", "JFP", "JRP", "JSP"
     double pressure = 40.0e6;           ///< pump pressure, Pa
@@ -108,8 +108,8 @@ struct JetDesc {
     /// Water time per rock time in the coupling (1: one clock; below 1 the water runs slower and
     /// is carried along with the pick, coupling/JetCut.h), -.
     double couplingRate = 0.1;
-    /// Water in the cracked cells it wets adds its pressure to their effective stress (DESIGN
-    /// §2.1, coupling/PorePressure.h); off by default.
+    /// Water in the cracked cells it wets adds its pressure to their effective stress
+    /// (docs/theory.md §2.5, coupling/PorePressure.h); off by default.
     bool porePressure = false;
 };
 

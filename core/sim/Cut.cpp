@@ -14,17 +14,6 @@
 namespace jetpick {
 namespace {
 
-uint64_t cellKey(const Ijk& c) {
-    const auto u = [](int32_t v) {
-        return static_cast<uint64_t>(static_cast<uint32_t>(v + (1 << 20))) & 0x1fffffu;
-    };
-    return (u(c.i) << 42) | (u(c.j) << 21) | u(c.k);
-}
-
-} // namespace
-
-namespace {
-
 /// The cut's band and the window's reach around the tip: the band is the cut with its margin, grown
 /// to hold the jet's water region along the whole cut (a jet beside or ahead of the pick lands on
 /// rock, not outside the band); the window reaches from the pick's rear to its nose by the scene's
@@ -145,50 +134,32 @@ void CutSimulation::buildWindow(bool first) {
         for (size_t e = 0; e < mRock->numCells; ++e)
             if (mRock->status[e] != static_cast<uint8_t>(CellStatus::Active))
                 mFrozenRemoved.push_back(mRock->topology.cellIjk[e]);
-    for (const Ijk& c : mFrozenRemoved) removed.insert(cellKey(c));
+    for (const Ijk& c : mFrozenRemoved) removed.insert(ijkKey(c));
     std::vector<Ijk> cells;
     for (const Ijk& c : bandCells(w))
-        if (!removed.count(cellKey(c))) cells.push_back(c);
+        if (!removed.count(ijkKey(c))) cells.push_back(c);
     // Cells removed while in an older window stay in the record once (they are not in any newer one).
     std::sort(mFrozenRemoved.begin(), mFrozenRemoved.end(),
-              [](const Ijk& a, const Ijk& b) { return cellKey(a) < cellKey(b); });
+              [](const Ijk& a, const Ijk& b) { return ijkKey(a) < ijkKey(b); });
     mFrozenRemoved.erase(std::unique(mFrozenRemoved.begin(), mFrozenRemoved.end()), mFrozenRemoved.end());
 
-    // Springs of the old boundary, by node: those still on a face keep their rest position; the
-    // stored energy of the others leaves with the window.
-    std::unordered_map<uint64_t, Dashpot> oldSprings;
-    if (!first)
-        for (const Dashpot& dp : mRock->dashpots) oldSprings[cellKey(mRock->topology.nodeIjk[dp.node])] = dp;
-    auto springEnergy = [](const RockModel& r, const Dashpot& dp) {
-        const double u[3] = {r.ux[dp.node], r.uy[dp.node], r.uz[dp.node]};
-        double e = 0;
-        for (int i = 0; i < 3; ++i) e += 0.5 * dp.k[i] * (u[i] - dp.rest[i]) * (u[i] - dp.rest[i]);
-        return e;
-    };
+    const double springDepths =
+        mScene.rock.springDepths > 0 ? mScene.rock.springDepths : mScene.rock.bandDepths;
+    const double springDistance = springDepths * mScene.pick.depth;
     if (first) {
         mRock = buildRockModel(cells, rockMaterialFromScene(mScene.rock, h, mScene.pick.depth),
                                rockDynamicsFromScene(mScene.rock));
+        applyBandBoundary(*mRock, w, mScene.rock.boundary, springDistance);
     } else {
-        double storedBefore = 0;
-        for (const Dashpot& dp : mRock->dashpots) storedBefore += springEnergy(*mRock, dp);
+        // Springs of the old boundary: those still on a face keep their rest position; the stored
+        // energy of the others leaves with the window.
+        const WindowSprings before = windowSprings(*mRock);
         mRock = rebuildRockModel(*mRock, cells);
         ++mRebuilds;
         mRockRenumbered = true;
-        mRock->energy.springs -= storedBefore; // given back below for the springs that stay
-        mRock->energy.frozen += storedBefore;
+        moveBandBoundary(*mRock, w, mScene.rock.boundary, springDistance, before);
     }
     mWindow = w;
-    const double springDepths =
-        mScene.rock.springDepths > 0 ? mScene.rock.springDepths : mScene.rock.bandDepths;
-    applyBandBoundary(*mRock, w, mScene.rock.boundary, springDepths * mScene.pick.depth);
-    for (Dashpot& dp : mRock->dashpots) {
-        const auto it = oldSprings.find(cellKey(mRock->topology.nodeIjk[dp.node]));
-        if (it == oldSprings.end()) continue;
-        for (int i = 0; i < 3; ++i) dp.rest[i] = it->second.rest[i];
-        const double stored = springEnergy(*mRock, dp);
-        mRock->energy.springs += stored;
-        mRock->energy.frozen -= stored;
-    }
     const double k = contactStiffness(*mRock, mScene.pick.penaltyScale, mScene.pick.youngsModulus);
     mRock->dt *= contactTimeStepFactor(*mRock, k);
     if (!mContact) mContact = std::make_unique<PickContact>(mGeometry, k, mScene.pick.friction);

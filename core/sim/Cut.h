@@ -1,6 +1,6 @@
 #pragma once
 // A linear, unrelieved cut: the rigid pick moves along x at depth d through the voxel rock
-// (DESIGN §2.1, §2.2), the scene type "cut".
+// (docs/theory.md §2 and §3), the scene type "cut".
 //
 // The pick starts with its nose just outside the block's entry face x = 0 and travels
 // `pick.travel` along x at speed = physical speed * speed-up; the rock density is multiplied by

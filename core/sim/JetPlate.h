@@ -1,5 +1,5 @@
 #pragma once
-// A steady water jet on a rigid flat plate (`verify jet-plate`, DESIGN §6).
+// A steady water jet on a rigid flat plate (`verify jet-plate`, docs/theory.md §8).
 //
 // The nozzle sits `standoff` above the plate (the plane z = 0, filled below with three layers of
 // wall particles) and fires straight down. Once the jet has hit, the force on the plate and the

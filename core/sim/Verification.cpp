@@ -267,7 +267,7 @@ double goktanGunesForce(const SceneDesc& s, double d) {
 
 /// pick-evans: the pick alone at d = 5, 10, 15, 20 mm, voxel min(d / 10, 1 mm), travel 4 d. The
 /// force converges slowly with the voxel, in absolute terms more than relative to d (see
-/// docs/decisions.md), so the voxel stops at 1 mm for the deeper cuts.
+/// docs/decisions/pick-evans-cells.md), so the voxel stops at 1 mm for the deeper cuts.
 std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
     std::vector<CheckResult> out;
     const double depths[4] = {5e-3, 10e-3, 15e-3, 20e-3};
@@ -312,7 +312,7 @@ std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
     return out;
 }
 
-/// The stiff and extreme cases of DESIGN §7: a short cut (two depths long) at d = 4 mm, or at the
+/// The stiff and extreme cases of docs/theory.md §9: a short cut (two depths long) at d = 4 mm, or at the
 /// case's own depth, on the `fast` preset for that depth, then changed one way each. Each must
 /// complete without NaN (a NaN stops the run with a NumericalError) with the energy balance within
 /// 5 %, or be refused up front with a reason.
@@ -367,7 +367,7 @@ const StabilityCase kJetStability[] = {
          s.jet.pressure = 60e6;
      }},
     // The case whose stops once heated the water into a runaway at 17.6 mm of travel (the step
-    // collapsed to 3e-11 s; docs/decisions.md, "The stops' heat"): the validation's deepest cut
+    // collapsed to 3e-11 s; docs/decisions/stops-heat.md): the validation's deepest cut
     // at its strongest jet, at a third of the presets' speed-up (three times the jet's dwell).
     {"stability-jet-speedup100", "JCP at 60 MPa, d = 20 mm, pick speed-up 100, over 20 mm", 20e-3,
      [](SceneDesc& s) {
@@ -443,7 +443,7 @@ std::vector<CheckResult> verifyGruneisen(const SceneDesc& scene) {
         w.eos = "gruneisen";
         return w;
     }());
-    // (1) The formula as DESIGN §1 prints it.
+    // (1) The formula as docs/theory.md §4 prints it.
     const auto formula = [&](long double mu, long double e) {
         const long double r0 = eos.rho0, c = eos.c, g = eos.gamma0, a = eos.a;
         if (mu <= 0) return r0 * c * c * mu + (g + a * mu) * e;
@@ -489,7 +489,7 @@ std::vector<CheckResult> verifyGruneisen(const SceneDesc& scene) {
 std::vector<CheckResult> verifyJetPlate(const SceneDesc& scene) {
     std::vector<CheckResult> out;
     // Ten particles across the jet's radius: at five (the default 0.2 mm) the axis pressure is 12 %
-    // low and the check could not tell a model error from resolution (docs/decisions.md).
+    // low and the check could not tell a model error from resolution (docs/decisions/pick-evans-cells.md).
     SceneDesc fine = scene;
     fine.water.particleSpacing = std::min(scene.water.particleSpacing, 0.1 * scene.jet.radius);
     for (double mpa : {25.0, 40.0, 60.0}) {

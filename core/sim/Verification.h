@@ -1,5 +1,5 @@
 #pragma once
-// Built-in verification cases (DESIGN §6): each runs a small model and compares one measured
+// Built-in verification cases (docs/theory.md §8): each runs a small model and compares one measured
 // number with its analytic or literature target. Physics only; the driver prints.
 
 #include "scene/SceneDesc.h"
@@ -32,7 +32,7 @@ struct VerificationCase {
 /// The cases `jetpick verify` knows, in the order they run.
 std::vector<VerificationCase> verificationCases();
 
-/// The stiff and extreme cases of DESIGN §7 (`jetpick verify --stability`), in the order they run.
+/// The stiff and extreme cases of docs/theory.md §9 (`jetpick verify --stability`), in the order they run.
 std::vector<std::string> stabilityCases();
 
 /// Runs one case on the rock of `scene` (the study's defaults unless overridden). Throws

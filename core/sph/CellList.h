@@ -1,5 +1,5 @@
 #pragma once
-// Uniform cell list for the particle neighbour search (DESIGN §2.3).
+// Uniform cell list for the particle neighbour search (docs/theory.md §4).
 //
 // Cells have the edge of the kernel support in x and y and a quarter of it in z (`kZBins` per
 // support), over the particles' bounding box with two supports of empty cells on every side: the

@@ -1,5 +1,5 @@
 #pragma once
-// Equations of state of the water (DESIGN §1 and §2.3).
+// Equations of state of the water (docs/theory.md §4).
 //
 // Grueneisen, in the form of LS-DYNA's *EOS_GRUNEISEN, with mu = rho/rho0 - 1 and E the internal
 // energy per unit initial volume:

@@ -1,5 +1,5 @@
 #pragma once
-// Weakly compressible SPH water (DESIGN §2.3).
+// Weakly compressible SPH water (docs/theory.md §4).
 //
 // Per particle i, summing over neighbours j (gather, so no atomics and no dependence on the thread
 // count), with x_ij = x_i - x_j, v_ij = v_i - v_j, grad_i W_ij = x_ij F_ij (Kernel.h) and one mass m:
@@ -54,7 +54,7 @@
 // wall's frame leaves the water as heat of the stops (stopHeat()), counted but not put into the
 // particles' internal energy: through the Grueneisen term it raised the pressure of the particle
 // stopped, which pushed back harder into the wall and was stopped again, a runaway that collapsed
-// the step (docs/decisions.md, "The stops' heat"). The pressure of the walls stops
+// the step (docs/decisions/stops-heat.md). The pressure of the walls stops
 // the water; this stops spray, whose pressure is at the cavitation floor and which nothing else
 // would hold back (stoppedAtWall() counts them). Where no wall particle is within reach, the
 // solid has no wall to take the impulse and the particle moves on.

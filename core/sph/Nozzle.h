@@ -1,5 +1,5 @@
 #pragma once
-// The nozzle: a source of water particles at the jet's speed (DESIGN §2.3).
+// The nozzle: a source of water particles at the jet's speed (docs/theory.md §4).
 //
 // The jet leaves the exit disc (centre `exit`, unit `axis`, radius R) at speed v along the axis,
 // plus the velocity of the frame the nozzle is fixed to (the pick's). Upstream of the exit the

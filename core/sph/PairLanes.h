@@ -3,12 +3,12 @@
 // double lanes of lanes::VecD in one register, eight with AVX2 and sixteen with AVX-512.
 //
 // Why single precision there: with AVX2 a register holds four doubles, and the pair loop's square
-// root and division took the divide unit for most of a group's time (docs/decisions.md, "Water
-// pairs in single precision"). The water's pair terms carry the relative error of a float (6e-8),
-// far below the method's own; what must stay exact is the momentum: a pair's force term is
-// computed from the same float inputs by the same operations on both sides, so it is exactly
-// antisymmetric, and the terms are summed in double (addWidened), so the water's momentum
-// changes by round-off of double sums only, as before.
+// root and division took the divide unit for most of a group's time
+// (docs/decisions/water-single-precision.md). The water's pair terms carry the relative error of a float
+// (6e-8), far below the method's own; what must stay exact is the momentum: a pair's force term is computed
+// from the same float inputs by the same operations on both sides, so it is exactly antisymmetric, and the
+// terms are summed in double (addWidened), so the water's momentum changes by round-off of double sums only,
+// as before.
 //
 // The kernels write their constants in the lane type's element type (lanes::ScalarOf), so the same
 // source serves double, VecD and VecP.

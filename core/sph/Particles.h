@@ -1,5 +1,5 @@
 #pragma once
-// The water particles: one structure of arrays, one std::vector per field (DESIGN §2.3).
+// The water particles: one structure of arrays, one std::vector per field (docs/theory.md §4).
 //
 // Every field is listed once in `fields()`, so that permute, erase and append touch all of them
 // and a new field cannot be forgotten by one of them. All particles have the same mass (set by the

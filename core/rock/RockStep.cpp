@@ -1,23 +1,21 @@
+#include "rock/Hex.h"
+#include "rock/RockInternal.h"
 #include "rock/RockModel.h"
 
-#include "rock/Hex.h"
-
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
+// The explicit step: the node phase (gather of the cells' forces, leapfrog), the boundary phase
+// (dashpots, springs, prescribed velocities, node loads), the cell phase (strain rate, the
+// Drucker-Prager update, hourglass forces) and the erosion phase (RockErosion.cpp), then the
+// energy sums of the step.
+
 namespace jetpick {
+
+using namespace rockdetail;
+
 namespace {
-
-constexpr size_t kBlock = 512; // cells or nodes per reduction block (and per OpenMP work item)
-// Per block: dissipation, viscous work, erosions, hourglass, ahead work, returns, ahead work of the
-// cells marked for erosion.
-constexpr size_t kCellSums = 7;
-
-size_t numBlocks(size_t n) {
-    return (n + kBlock - 1) / kBlock;
-}
 
 /// Read-only view of what the node gather needs.
 struct GatherView {
@@ -119,56 +117,6 @@ inline void gatherIndexed(const GatherView& g, size_t n, uint8_t layers, double&
     nodeForce(g, f, fx, fy, fz);
 }
 
-/// Elastic stiffness and viscous damping of one cell, probed from the same formulas as the
-/// kernels: column j is minus the nodal force for a unit value of dof j.
-void probeCell(const RockMaterial& mat, const RockDynamics& dyn, double hgStiffness, double viscousCoeff,
-               Eigen::MatrixXd& K, Eigen::MatrixXd& C) {
-    const double h = dyn.voxel;
-    K.setZero(24, 24);
-    C.setZero(24, 24);
-    for (int j = 0; j < 24; ++j) {
-        double u[8][3] = {};
-        u[j / 3][j % 3] = 1.0;
-        double L[3][3] = {}, H[3][4] = {};
-        for (int a = 0; a < 8; ++a)
-            for (int i = 0; i < 3; ++i) {
-                L[i][0] += u[a][i] * hex::xi(a) / (4 * h);
-                L[i][1] += u[a][i] * hex::eta(a) / (4 * h);
-                L[i][2] += u[a][i] * hex::zeta(a) / (4 * h);
-                for (int k = 0; k < 4; ++k) H[i][k] += u[a][i] * hex::gamma(k, a);
-            }
-        const double tr = L[0][0] + L[1][1] + L[2][2];
-        double sig[3][3], visc[3][3];
-        for (int i = 0; i < 3; ++i)
-            for (int l = 0; l < 3; ++l) {
-                const double eps = 0.5 * (L[i][l] + L[l][i]);
-                sig[i][l] = 2 * mat.shear * eps + (i == l ? mat.lambda * tr : 0.0);
-                visc[i][l] = i == l ? viscousCoeff * tr : 0.0;
-            }
-        for (int a = 0; a < 8; ++a) {
-            const double s[3] = {hex::xi(a), hex::eta(a), hex::zeta(a)};
-            for (int i = 0; i < 3; ++i) {
-                double f = 0, fv = 0;
-                for (int l = 0; l < 3; ++l) {
-                    f -= 0.25 * h * h * sig[i][l] * s[l];
-                    fv -= 0.25 * h * h * visc[i][l] * s[l];
-                }
-                for (int k = 0; k < 4; ++k) f -= hex::gamma(k, a) * hgStiffness * H[i][k];
-                K(3 * a + i, j) = -f;
-                C(3 * a + i, j) = -fv;
-            }
-        }
-    }
-}
-
-double hourglassStiffness(const RockMaterial& mat, const RockDynamics& dyn) {
-    return dyn.hourglassCoefficient * mat.pWaveModulus * dyn.voxel / 8.0;
-}
-
-double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) {
-    return mat.density * dyn.massScaling;
-}
-
 [[noreturn]] void reportNonFinite(const RockModel& m) {
     std::ostringstream os;
     for (size_t n = 0; n < m.numNodes; ++n)
@@ -191,200 +139,6 @@ double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) {
 }
 
 } // namespace
-
-double EnergyAccount::balanceErrorRel() const {
-    const double right = internal + kinetic + dissipated() + eroded + frozen + springs;
-    const double scale = std::max({std::abs(externalWork), std::abs(right), 1e-300});
-    return std::abs(externalWork - right) / scale;
-}
-
-std::vector<double> cellStiffnessMatrix(const RockMaterial& material, const RockDynamics& dynamics) {
-    Eigen::MatrixXd K, C;
-    probeCell(material, dynamics, hourglassStiffness(material, dynamics), 0.0, K, C);
-    return std::vector<double>(K.data(), K.data() + K.size());
-}
-
-namespace {
-void timeStepBounds(const RockMaterial& mat, const RockDynamics& dyn, double& critical,
-                    double& withViscosity) {
-    const double rho = scaledDensity(mat, dyn);
-    const double c = std::sqrt(mat.pWaveModulus / rho);
-    const double viscous = dyn.bulkViscosity * rho * c * dyn.voxel;
-    Eigen::MatrixXd K, C;
-    probeCell(mat, dyn, hourglassStiffness(mat, dyn), viscous, K, C);
-    const double me = rho * std::pow(dyn.voxel, 3) / 8.0;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigK(K, Eigen::EigenvaluesOnly);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigC(C, Eigen::EigenvaluesOnly);
-    const double omega = std::sqrt(eigK.eigenvalues().maxCoeff() / me);
-    critical = 2.0 / omega;
-    // Largest damping ratio any mode can have relative to omega_max; central difference with
-    // damping is stable for dt <= 2/omega (sqrt(1 + xi^2) - xi).
-    const double xi = eigC.eigenvalues().maxCoeff() / (2.0 * me * omega);
-    withViscosity = critical * (std::sqrt(1.0 + xi * xi) - xi);
-}
-} // namespace
-
-double criticalTimeStep(const RockMaterial& material, const RockDynamics& dynamics) {
-    double critical, viscous;
-    timeStepBounds(material, dynamics, critical, viscous);
-    return critical;
-}
-
-std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const RockMaterial& material,
-                                          const RockDynamics& dynamics) {
-    auto m = std::make_unique<RockModel>();
-    m->material = material;
-    m->dynamics = dynamics;
-    m->index = std::make_unique<VoxelIndex>(cells, m->topology);
-    m->numCells = m->topology.cellIjk.size();
-    m->numNodes = m->topology.nodeIjk.size();
-
-    const double rho = scaledDensity(material, dynamics);
-    m->pWaveSpeed = std::sqrt(material.pWaveModulus / rho);
-    m->cellMass = rho * std::pow(dynamics.voxel, 3);
-    m->hourglassStiffness = hourglassStiffness(material, dynamics);
-    double viscous;
-    timeStepBounds(material, dynamics, m->criticalDt, viscous);
-    m->dt = dynamics.timeStepSafety * viscous;
-
-    const size_t nn = m->numNodes, nc = m->numCells + m->topology.numPadCells; // + the zero pad cells
-    int slot = 0;
-    m->ux.assign(nn, slot++);
-    m->uy.assign(nn, slot++);
-    m->uz.assign(nn, slot++);
-    m->vx.assign(nn, slot++);
-    m->vy.assign(nn, slot++);
-    m->vz.assign(nn, slot++);
-    m->nodeCellCount.assign(nn, slot++);
-    m->sxx.assign(nc, slot++);
-    m->syy.assign(nc, slot++);
-    m->szz.assign(nc, slot++);
-    m->sxy.assign(nc, slot++);
-    m->syz.assign(nc, slot++);
-    m->sxz.assign(nc, slot++);
-    m->plasticStrain.assign(nc, slot++);
-    m->crackStrain.assign(nc, slot++);
-    for (PaddedArray<float>& q : m->hourglass) q.assign(nc, slot++);
-    m->bulkStress.assign(nc, slot++);
-    m->strength.assign(nc, slot++, 1.0f);
-    m->status.assign(nc, slot++, static_cast<uint8_t>(CellStatus::Active));
-    for (size_t e = m->numCells; e < nc; ++e) m->status[e] = static_cast<uint8_t>(CellStatus::Eroded);
-
-    for (size_t n = 0; n < nn; ++n) {
-        int count = 0;
-        for (int s = 0; s < hex::kNodes; ++s) count += m->topology.nodeCells[8 * n + s] < m->numCells ? 1 : 0;
-        m->nodeCellCount[n] = static_cast<uint8_t>(count);
-    }
-    const double nodeShare = m->cellMass / 8.0;
-    m->invMassByCount[0] = 0.0;
-    for (int c = 1; c <= 8; ++c) m->invMassByCount[c] = 1.0 / (c * nodeShare);
-
-    // Work blocks: whole runs or segments, at least kBlock cells or nodes each.
-    const auto makeBlocks = [](const auto& items, std::vector<uint32_t>& starts) {
-        starts.assign(1, 0);
-        size_t size = 0;
-        for (size_t r = 0; r < items.size(); ++r) {
-            size += items[r].length;
-            if (size >= kBlock || r + 1 == items.size()) {
-                starts.push_back(static_cast<uint32_t>(r + 1));
-                size = 0;
-            }
-        }
-    };
-    makeBlocks(m->topology.cellRuns, m->cellBlockRuns);
-    makeBlocks(m->topology.nodeSegments, m->nodeBlockSegments);
-    m->cellBlockSums.assign(kCellSums * (m->cellBlockRuns.size() - 1), 0.0);
-    m->nodeBlockSums.assign(m->nodeBlockSegments.size() - 1, 0.0);
-    return m;
-}
-
-std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vector<Ijk>& cells) {
-    auto m = buildRockModel(cells, old.material, old.dynamics);
-    const double volume = std::pow(old.dynamics.voxel, 3), nodeShare = old.cellMass / 8.0;
-    const double invHg = old.hourglassStiffness > 0 ? 1.0 / old.hourglassStiffness : 0.0;
-    // Stored energy of the cells carried over, and kinetic energy (half-step velocities) of the
-    // nodes with their old and new masses: the differences are what leaves with the window.
-    double storedOld = 0, storedNew = 0, hourglassOld = 0, hourglassNew = 0, kineticOld = 0, kineticNew = 0;
-    auto cellStored = [&](const RockModel& r, size_t e, double& hg) {
-        const Sym6 s{r.sxx[e], r.syy[e], r.szz[e], r.sxy[e], r.syz[e], r.sxz[e]};
-        double q2 = 0;
-        for (const PaddedArray<float>& q : r.hourglass) q2 += double(q[e]) * q[e];
-        hg += 0.5 * q2 * invHg;
-        return elasticEnergyDensity(r.material, s) * volume;
-    };
-    for (size_t e = 0; e < old.numCells; ++e)
-        if (old.status[e] == static_cast<uint8_t>(CellStatus::Active))
-            storedOld += cellStored(old, e, hourglassOld);
-    for (size_t e = 0; e < m->numCells; ++e) {
-        const uint32_t o = old.index->cellIndex(m->topology.cellIjk[e]);
-        if (o == kNoIndex || old.status[o] != static_cast<uint8_t>(CellStatus::Active)) continue;
-        m->sxx[e] = old.sxx[o];
-        m->syy[e] = old.syy[o];
-        m->szz[e] = old.szz[o];
-        m->sxy[e] = old.sxy[o];
-        m->syz[e] = old.syz[o];
-        m->sxz[e] = old.sxz[o];
-        m->plasticStrain[e] = old.plasticStrain[o];
-        m->crackStrain[e] = old.crackStrain[o];
-        for (int i = 0; i < 12; ++i) m->hourglass[i][e] = old.hourglass[i][o];
-        m->bulkStress[e] = old.bulkStress[o];
-        m->strength[e] = old.strength[o];
-        storedNew += cellStored(*m, e, hourglassNew);
-    }
-    for (size_t n = 0; n < old.numNodes; ++n)
-        kineticOld += 0.5 * old.nodeCellCount[n] * nodeShare *
-                      (old.vx[n] * old.vx[n] + old.vy[n] * old.vy[n] + old.vz[n] * old.vz[n]);
-    for (size_t n = 0; n < m->numNodes; ++n) {
-        const Ijk& p = m->topology.nodeIjk[n];
-        const uint32_t o = old.index->nodeIndex(p);
-        if (o == kNoIndex || old.nodeCellCount[o] == 0) {
-            // The first old node along x on either side, nearer first: if it is live, the row of
-            // new nodes carries its displacement on (a rigid extension of the old rock's face); if it
-            // was removed, the row starts at rest. Searching past a removed node would reach across
-            // an eroded gap to whatever is beyond, a fragment the jet or the pick has moved by a
-            // cell, and the new cells would start with a strain of that order.
-            bool blocked[2] = {false, false};
-            for (int step = 1; step <= 64 && !(blocked[0] && blocked[1]); ++step) {
-                uint32_t near = kNoIndex;
-                for (int side = 0; side < 2 && near == kNoIndex; ++side) {
-                    if (blocked[side]) continue;
-                    const uint32_t q = old.index->nodeIndex({side ? p.i + step : p.i - step, p.j, p.k});
-                    if (q == kNoIndex) continue;
-                    blocked[side] = true; // the first old node this side decides it
-                    if (old.nodeCellCount[q] != 0) near = q;
-                }
-                if (near == kNoIndex) continue;
-                m->ux[n] = old.ux[near];
-                m->uy[n] = old.uy[near];
-                m->uz[n] = old.uz[near];
-                break;
-            }
-            continue;
-        }
-        m->ux[n] = old.ux[o];
-        m->uy[n] = old.uy[o];
-        m->uz[n] = old.uz[o];
-        m->vx[n] = old.vx[o];
-        m->vy[n] = old.vy[o];
-        m->vz[n] = old.vz[o];
-        kineticNew += 0.5 * m->nodeCellCount[n] * nodeShare *
-                      (m->vx[n] * m->vx[n] + m->vy[n] * m->vy[n] + m->vz[n] * m->vz[n]);
-    }
-    m->energy = old.energy;
-    m->energy.frozen += (storedOld - storedNew) + (hourglassOld - hourglassNew) + (kineticOld - kineticNew);
-    m->energy.kinetic = old.energy.kinetic - (kineticOld - kineticNew);
-    m->hourglassEnergy = old.hourglassEnergy - (hourglassOld - hourglassNew);
-    m->hourglassEnergyAhead = old.hourglassEnergyAhead - (hourglassOld - hourglassNew);
-    m->aheadWork = old.aheadWork;
-    m->time = old.time;
-    m->step = old.step;
-    m->erodedCells = old.erodedCells;
-    m->erodedByCrack = old.erodedByCrack;
-    m->removedNodes = old.removedNodes;
-    m->plasticReturns = old.plasticReturns;
-    m->loadWork = old.loadWork;
-    return m;
-}
 
 void nodeInternalForce(const RockModel& m, size_t n, double f[3]) {
     gatherNode(gatherView(m), n, f[0], f[1], f[2]);
@@ -879,45 +633,6 @@ void cellPhase(RockModel& m) {
     }
 }
 
-/// Returns the hourglass energy that left with the eroded cells.
-double erosionPhase(RockModel& m) {
-    double removedHourglass = 0.0;
-    const size_t nb = m.cellBlockRuns.size() - 1;
-    const double nodeShare = m.cellMass / 8.0;
-    const double volume = std::pow(m.dynamics.voxel, 3);
-    const std::vector<CellRun>& runs = m.topology.cellRuns;
-    for (size_t b = 0; b < nb; ++b) {
-        if (m.cellBlockSums[kCellSums * b + 2] == 0.0) continue;
-        const CellRun& last = runs[m.cellBlockRuns[b + 1] - 1];
-        const size_t end = last.first + last.length;
-        for (size_t e = runs[m.cellBlockRuns[b]].first; e < end; ++e) {
-            if (m.status[e] != 2) continue;
-            const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
-            double hgEnergy = 0.0;
-            for (int i = 0; i < 12; ++i) hgEnergy += 0.5 * double(m.hourglass[i][e]) * m.hourglass[i][e];
-            const double cellHourglass = m.hourglassStiffness > 0 ? hgEnergy / m.hourglassStiffness : 0.0;
-            m.energy.eroded += elasticEnergyDensity(m.material, s) * volume + cellHourglass;
-            removedHourglass += cellHourglass; // it left with the cell
-            m.sxx[e] = m.syy[e] = m.szz[e] = m.sxy[e] = m.syz[e] = m.sxz[e] = 0.0;
-            for (PaddedArray<float>& q : m.hourglass) q[e] = 0.0f;
-            m.bulkStress[e] = 0.0f;
-            m.status[e] = static_cast<uint8_t>(CellStatus::Eroded);
-            ++m.erodedCells;
-            if (m.crackStrain[e] >= erosionCrackThreshold(m.material)) ++m.erodedByCrack;
-            for (int a = 0; a < hex::kNodes; ++a) {
-                const size_t n = m.topology.cellNodes[8 * e + a];
-                const double v2 = m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n];
-                m.energy.eroded += 0.5 * nodeShare * v2; // momentum leaves with the mass
-                if (--m.nodeCellCount[n] == 0) {
-                    m.vx[n] = m.vy[n] = m.vz[n] = 0.0;
-                    ++m.removedNodes;
-                }
-            }
-        }
-    }
-    return removedHourglass;
-}
-
 } // namespace
 
 void rockStep(RockModel& m) {
@@ -954,99 +669,6 @@ void rockStep(RockModel& m) {
     m.energy.plasticCrack += dissipated;
     m.energy.viscous += viscous;
     m.energy.kinetic = kinetic + kineticFix;
-}
-
-void updateEnergy(RockModel& m) {
-    const double volume = std::pow(m.dynamics.voxel, 3), nodeShare = m.cellMass / 8.0;
-    const size_t nc = m.numCells, nn = m.numNodes;
-    std::vector<double> cellSum(numBlocks(nc), 0.0);
-#pragma omp parallel for schedule(static)
-    for (size_t b = 0; b < cellSum.size(); ++b) {
-        double sum = 0;
-        for (size_t e = b * kBlock; e < std::min(nc, (b + 1) * kBlock); ++e) {
-            if (m.status[e] != static_cast<uint8_t>(CellStatus::Active)) continue;
-            const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
-            sum += elasticEnergyDensity(m.material, s) * volume;
-        }
-        cellSum[b] = sum;
-    }
-    // Stored energy at the whole step of the kinetic energy: elastic energy of the newest stresses
-    // less the half step of work the node forces have not yet done, plus the hourglass energy.
-    m.energy.internal = m.hourglassEnergy - m.aheadWork;
-    for (double s : cellSum) m.energy.internal += s;
-    // After a step the kinetic energy is the whole-step value rockStep() left; before the first
-    // step there is only the initial half-step velocity.
-    if (m.step == 0) {
-        double kinetic2 = 0;
-        for (size_t n = 0; n < nn; ++n)
-            kinetic2 += m.nodeCellCount[n] * (m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n]);
-        m.energy.kinetic = 0.5 * nodeShare * kinetic2;
-    }
-}
-
-CellFields cellFields(const RockModel& m) {
-    CellFields f;
-    const size_t nc = m.numCells;
-    f.damage.resize(nc);
-    f.vonMises.resize(nc);
-    f.pressure.resize(nc);
-    f.plasticStrain.resize(nc);
-    f.eroded.resize(nc);
-    for (size_t e = 0; e < nc; ++e) {
-        const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
-        const bool eroded = m.status[e] != static_cast<uint8_t>(CellStatus::Active);
-        f.eroded[e] = eroded ? 1 : 0;
-        f.damage[e] =
-            eroded ? 1.0f : static_cast<float>(damage(m.material, m.plasticStrain[e], m.crackStrain[e]));
-        f.vonMises[e] = static_cast<float>(std::sqrt(3.0) * sqrtJ2(s));
-        f.pressure[e] = static_cast<float>(-trace(s) / 3.0);
-        f.plasticStrain[e] = static_cast<float>(m.plasticStrain[e]);
-    }
-    return f;
-}
-
-void principalStressRange(const RockModel& m, double& maxTensile, double& maxCompressive) {
-    const size_t nc = m.numCells, nb = numBlocks(nc);
-    std::vector<double> hi(nb, 0.0), lo(nb, 0.0);
-#pragma omp parallel for schedule(static)
-    for (size_t b = 0; b < nb; ++b) {
-        double bh = 0, bl = 0;
-        for (size_t e = b * kBlock; e < std::min(nc, (b + 1) * kBlock); ++e) {
-            if (m.status[e] != static_cast<uint8_t>(CellStatus::Active)) continue;
-            const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
-            Eigen::Vector3d val;
-            Eigen::Matrix3d vec;
-            principal(s, val, vec);
-            bh = std::max(bh, val(2));
-            bl = std::min(bl, val(0));
-        }
-        hi[b] = bh;
-        lo[b] = bl;
-    }
-    maxTensile = 0;
-    maxCompressive = 0;
-    for (size_t b = 0; b < nb; ++b) {
-        maxTensile = std::max(maxTensile, hi[b]);
-        maxCompressive = std::min(maxCompressive, lo[b]);
-    }
-}
-
-size_t rockMemoryBytes(const RockModel& m) {
-    size_t bytes = m.ux.bytes() + m.uy.bytes() + m.uz.bytes() + m.vx.bytes() + m.vy.bytes() + m.vz.bytes() +
-                   m.nodeCellCount.bytes();
-    bytes += m.sxx.bytes() + m.syy.bytes() + m.szz.bytes() + m.sxy.bytes() + m.syz.bytes() + m.sxz.bytes();
-    bytes += m.plasticStrain.bytes() + m.crackStrain.bytes() + m.bulkStress.bytes() + m.strength.bytes() +
-             m.status.bytes();
-    for (const PaddedArray<float>& q : m.hourglass) bytes += q.bytes();
-    bytes += m.topology.cellIjk.capacity() * sizeof(Ijk) + m.topology.nodeIjk.capacity() * sizeof(Ijk);
-    bytes += (m.topology.cellNodes.capacity() + m.topology.nodeCells.capacity() + m.cellBlockRuns.capacity() +
-              m.nodeBlockSegments.capacity()) *
-             sizeof(uint32_t);
-    bytes += m.topology.cellRuns.capacity() * sizeof(CellRun) +
-             m.topology.nodeSegments.capacity() * sizeof(NodeSegment);
-    bytes += (m.cellBlockSums.capacity() + m.nodeBlockSums.capacity()) * sizeof(double);
-    bytes += m.index->memoryBytes();
-    return bytes;
 }
 
 void addNodeLoads(RockModel& m, const std::vector<NodeLoad>& loads) {

@@ -1,0 +1,31 @@
+#pragma once
+// Shared by the rock's own files (RockBuild, RockStep, RockErosion, RockEnergy) and by nothing else:
+// the work blocks the kernels reduce over, the scaled density, and the step's phase that lives in a
+// file of its own.
+
+#include "rock/RockModel.h"
+
+#include <cstddef>
+
+namespace jetpick::rockdetail {
+
+constexpr size_t kBlock = 512; // cells or nodes per reduction block (and per OpenMP work item)
+// Per block: dissipation, viscous work, erosions, hourglass, ahead work, returns, ahead work of the
+// cells marked for erosion.
+constexpr size_t kCellSums = 7;
+
+inline size_t numBlocks(size_t n) {
+    return (n + kBlock - 1) / kBlock;
+}
+
+/// The density the dynamics see: the rock's times the mass scaling, kg/m^3.
+inline double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) {
+    return mat.density * dyn.massScaling;
+}
+
+/// The step's last phase (RockErosion.cpp): the cells the cell phase marked for erosion leave,
+/// their stored and kinetic energy booked as eroded. Returns the hourglass energy that left with
+/// them.
+double erosionPhase(RockModel& m);
+
+} // namespace jetpick::rockdetail

@@ -1,0 +1,118 @@
+#pragma once
+// The record of a run: what summary.json says, as typed values in SI units. The simulation fills it
+// (summarizeCut(), summarizeSpecimen()); the driver adds the run's wall time, its threads and the
+// output's seconds; io/SummaryFile.h writes it, in the file's units, for every scene type. One
+// owner: a new figure of a run is a member here and a line of the writer.
+
+#include "analysis/CutAnalysis.h"
+#include "analysis/Spectrum.h"
+#include "rock/RockModel.h"
+#include "scene/SceneDesc.h"
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace jetpick {
+
+class CutSimulation;
+class SpecimenTest;
+struct CutReport;
+
+/// Where the run's wall time went (the summary's `timing`).
+struct RunTiming {
+    double wall = 0;  ///< s, from the scene's check to the summary
+    size_t steps = 0; ///< rock steps
+    int threads = 1;
+    double rockElementStepsPerS = 0;                ///< over the rock module's own time
+    std::optional<double> sphParticleStepsPerS;     ///< over the water module's own time; none without a jet
+    double rock = 0, pick = 0, jet = 0, output = 0; ///< each module's seconds
+};
+
+/// The largest principal stresses seen, Pa.
+struct StressRange {
+    double maxCompressive = 0, maxTensile = 0;
+};
+
+/// The water of a cut (the summary's `jet`).
+struct JetRecord {
+    double forceOnRockAlongJet = 0;                       ///< mean push along the jet's axis, N
+    double forceOnRockX = 0, forceOnRockZ = 0;            ///< mean components, N
+    double waterOnPickFc = 0;                             ///< the water's mean part of Fc, N
+    std::array<double, 3> waterOnPick{}, waterOnNozzle{}; ///< mean forces, N
+    size_t pickWallParticles = 0, particlesInPickMax = 0, particlesInRockMax = 0, stoppedAtWall = 0;
+    double stopHeat = 0; ///< J
+    size_t pushedByPick = 0, particlesMax = 0, particlesFinal = 0;
+    size_t removedOutside = 0, removedSettled = 0, removedSqueezed = 0, removedCompressed = 0,
+           removedOverpacked = 0, removedEscaped = 0;
+    double compressedDensity = 0, densityMax = 0; ///< kg/m^3
+    size_t wallParticlesFinal = 0, waterSteps = 0;
+    double waterTime = 0; ///< s
+    double couplingRate = 0;
+    bool porePressure = false;
+    size_t poreCellsMax = 0;
+    double poreCellsMean = 0, poreEffectiveMax = 0;    ///< -, Pa
+    double speed = 0, exitSpeedMean = 0;               ///< m/s
+    std::array<double, 3> exitFromTip{}, aimFromTip{}; ///< m
+    double particleSpacing = 0;                        ///< m
+};
+
+/// A finished cut.
+struct CutRecord {
+    double pressure = 0, depth = 0, distance = 0; ///< the jet's pressure (0 without one), Pa; m; m
+    std::string fidelity = "custom";
+    ForceStatistics force;
+    GrooveProfile groove;      ///< its y and z are written to groove_profile.csv, not to the summary
+    double specificEnergy = 0; ///< J/m^3
+    /// The Welch spectrum of the steady part, or none with the reason (a cut too short for one).
+    std::optional<ForceSpectrum> spectrum;
+    std::string spectrumNote;
+    double physicalSpeed = 0; ///< m/s, for the spectrum's Hz
+    // The pick.
+    double pickSpeed = 0, speedUp = 0, massScaling = 0, kineticToInternal = 0, pickWork = 0,
+           penaltyStiffness = 0; ///< m/s, -, -, -, J, N/m
+    // The rock's window.
+    size_t windowCellsMax = 0, windowMoves = 0, erodedCells = 0, erodedByTension = 0;
+    double voxel = 0, erosionCrackStrain = 0, timeStep = 0, criticalTimeStep = 0, bytesPerCell = 0;
+    std::optional<JetRecord> jet;
+};
+
+/// A finished specimen test.
+struct SpecimenRecord {
+    std::string test;
+    double peakStress = 0, expectedPeak = 0; ///< Pa
+    double strainAtPeak = 0, finalStrain = 0;
+    double dissipatedPerArea = 0;        ///< J/m^2
+    double length = 0, crossSection = 0; ///< m, m^2
+    size_t cells = 0, nodes = 0, erodedCells = 0, removedNodes = 0;
+    double voxel = 0, timeStep = 0, criticalTimeStep = 0, massScaling = 0, bytesPerCell = 0;
+};
+
+struct RunSummary {
+    std::string status = "completed"; ///< "completed" or "failed"
+    // A failed run: the numerical failure and where.
+    std::string error;
+    size_t failedStep = 0;
+    double failedTime = 0; ///< s
+    // A completed run.
+    std::string sceneType, mode;
+    StressRange stress;
+    EnergyAccount energy;
+    RunTiming timing;
+    std::optional<CutRecord> cut;
+    std::optional<SpecimenRecord> specimen;
+};
+
+/// A run that stopped on a numerical failure at `step`, time `time`.
+RunSummary failedRun(const std::string& error, size_t step, double time);
+
+/// A finished cut: its report (sim/CutReport.h), the spectrum of its steady part, its rock, pick and
+/// water. The caller sets timing.wall, timing.threads, timing.output and cut->fidelity.
+RunSummary summarizeCut(const SceneDesc& scene, const CutSimulation& cut, const CutReport& report);
+
+/// A finished specimen test, with the largest principal stresses seen and the rock module's seconds.
+/// The caller sets timing.wall, timing.threads and timing.output.
+RunSummary summarizeSpecimen(const SceneDesc& scene, const SpecimenTest& test, const StressRange& stress,
+                             double rockSeconds);
+
+} // namespace jetpick
