@@ -8,7 +8,7 @@ namespace jetpick {
 
 void writeRockVdb(const std::string& path, const RockModel& m) {
     openvdb::initialize();
-    const double h = m.dynamics.voxel;
+    const double h = m.dynamics.voxelSize;
     // Cell (i, j, k) spans [i h, (i + 1) h]: its centre is the voxel centre of a transform with
     // origin at h / 2.
     auto xform = openvdb::math::Transform::createLinearTransform(h);

@@ -16,6 +16,7 @@ add_executable(jetpick_tests
   test_solver.cpp
   test_spectrum.cpp
   test_sph.cpp
+  test_summary.cpp
   test_sweep.cpp
   test_verify.cpp
 )

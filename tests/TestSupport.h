@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the test files.
 
+#include "convert/FromScene.h"
 #include "rock/Material.h"
 #include "rock/VoxelIndex.h"
 
@@ -18,8 +19,14 @@ namespace jetpick::test {
 
 /// The study's sandstone with the defaults of docs/theory.md §1 (phi 35, psi 5, sigma_t 3 MPa, G_f 20 J/m^2).
 inline RockMaterial studyRock(double voxel = 0.5e-3) {
-    return makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20.0, 35.0, 5.0, 0.2, 0.01, 0.99, 0.2,
-                            voxel);
+    return makeRockMaterial(rockConstantsFromScene(RockDesc{}), voxel);
+}
+
+/// The dynamics of the scene's rock (rockDynamicsFromScene(RockDesc{})) on cells of edge `voxel`.
+inline RockDynamics studyDynamics(double voxel = 0.5e-3) {
+    RockDynamics d = rockDynamicsFromScene(RockDesc{});
+    d.voxelSize = voxel;
+    return d;
 }
 
 /// Cells of the box [0, nx) x [0, ny) x [0, nz).

@@ -11,7 +11,7 @@ using namespace jetpick;
 namespace {
 BandSpec smallCut() {
     BandSpec s;
-    s.voxel = 1e-3;
+    s.voxelSize = 1e-3;
     s.depth = 5e-3;
     s.travel = 20e-3;
     s.bandDepths = 2.0;

@@ -20,7 +20,7 @@ namespace {
 std::unique_ptr<RockModel> block(int nx, int ny, int nz, double h) {
     const RockDesc rd;
     RockDynamics dyn = rockDynamicsFromScene(rd);
-    dyn.voxel = h;
+    dyn.voxelSize = h;
     return buildRockModel(boxCells({0, 0, -nz}, {nx, ny, 0}), rockMaterialFromScene(rd, h), dyn);
 }
 /// Oracle: the sub-lattice points (spacing dx) of an nx x ny x nz block of cells h (top at z = 0)

@@ -1,4 +1,5 @@
 // The linear cut: contact forces, momentum, energy, the moving window.
+#include "TestSupport.h"
 #include "convert/FromScene.h"
 #include "rock/Band.h"
 #include "sim/Cut.h"
@@ -33,10 +34,13 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     // round-off, because the internal forces of every cell sum to zero. The round-off is that of
     // the node sums of the hourglass forces, which are summed in float: a random walk of about
     // eps_float |Q| dt per force term and step, whose spread is tracked below.
-    RockMaterial mat =
-        makeRockMaterial(2456, 29.57e9, 0.26, 1e12, 1e11, 1e9, 35, 5, 0.2, 0.01, 0.99, 0.2, 1e-3);
-    RockDynamics dyn;
-    dyn.voxel = 1e-3;
+    RockConstants strong = rockConstantsFromScene(RockDesc{});
+    strong.ucs = 1e12;
+    strong.tensileStrength = 1e11;
+    strong.fractureEnergy = 1e9;
+    const RockMaterial mat = makeRockMaterial(strong, 1e-3);
+    RockDynamics dyn = test::studyDynamics();
+    dyn.voxelSize = 1e-3;
     auto rock = buildRockModel(boxCells({0, -6, -8}, {12, 6, 0}), mat, dyn);
     const PickGeometry geometry(PickShape{});
     const double k = contactStiffness(*rock, 1.0);

@@ -21,8 +21,8 @@ Eigen::MatrixXd stiffness(const RockMaterial& m, const RockDynamics& d) {
 
 TEST_CASE("cell stiffness: symmetric, six rigid modes, hourglass eigenvalues in closed form", "[hex]") {
     const RockMaterial m = studyRock();
-    RockDynamics d;
-    d.voxel = 0.5e-3;
+    RockDynamics d = test::studyDynamics();
+    d.voxelSize = 0.5e-3;
     d.hourglassCoefficient = 0.1;
     const Eigen::MatrixXd K = stiffness(m, d);
     CHECK((K - K.transpose()).norm() < 1e-9 * K.norm());
@@ -36,7 +36,7 @@ TEST_CASE("cell stiffness: symmetric, six rigid modes, hourglass eigenvalues in 
 
     // Each of the 12 hourglass modes (Gamma_k in each direction) is orthogonal to the constant
     // gradient, so its eigenvalue is k |Gamma|^2 = 8 k = c_hg (lambda + 2 mu) h.
-    const double khg = d.hourglassCoefficient * m.pWaveModulus * d.voxel / 8.0;
+    const double khg = d.hourglassCoefficient * m.pWaveModulus * d.voxelSize / 8.0;
     for (int k = 0; k < 4; ++k)
         for (int i = 0; i < 3; ++i) {
             Eigen::VectorXd u = Eigen::VectorXd::Zero(24);
@@ -55,11 +55,11 @@ TEST_CASE("cell stiffness: symmetric, six rigid modes, hourglass eigenvalues in 
 
 TEST_CASE("cell stiffness: uniaxial strain gives face forces sigma h^2 / 4", "[hex]") {
     const RockMaterial m = studyRock();
-    RockDynamics d;
-    d.voxel = 0.5e-3;
+    RockDynamics d = test::studyDynamics();
+    d.voxelSize = 0.5e-3;
     const Eigen::MatrixXd K = stiffness(m, d);
     // u_x = eps x on the cube [0, h]^3: nodes at x = h move by eps h.
-    const double eps = 1e-4, h = d.voxel;
+    const double eps = 1e-4, h = d.voxelSize;
     Eigen::VectorXd u = Eigen::VectorXd::Zero(24);
     for (int a = 0; a < 8; ++a) u(3 * a) = eps * h * hex::offX(a);
     const Eigen::VectorXd f = K * u; // external force needed = -internal force
@@ -77,8 +77,8 @@ TEST_CASE("cell stiffness: uniaxial strain gives face forces sigma h^2 / 4", "[h
 TEST_CASE("Irons time step bounds the assembled mesh's highest frequency", "[hex]") {
     // Power iteration on M^-1 K of a free 5x4x3 block, through the solver's own force gather.
     const RockMaterial m = studyRock();
-    RockDynamics d;
-    d.voxel = 0.5e-3;
+    RockDynamics d = test::studyDynamics();
+    d.voxelSize = 0.5e-3;
     d.bulkViscosity = 0.0;
     auto rock = buildRockModel(box(5, 4, 3), m, d);
     const size_t nn = rock->numNodes;
@@ -138,8 +138,8 @@ TEST_CASE("Irons time step bounds the assembled mesh's highest frequency", "[hex
 
 TEST_CASE("explicit run at the chosen step stays bounded", "[hex]") {
     const RockMaterial m = studyRock();
-    RockDynamics d;
-    d.voxel = 0.5e-3;
+    RockDynamics d = test::studyDynamics();
+    d.voxelSize = 0.5e-3;
     d.timeStepSafety = 0.99;
     auto rock = buildRockModel(box(6, 6, 6), m, d);
     std::mt19937 rng(5);

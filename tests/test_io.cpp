@@ -95,7 +95,7 @@ TEST_CASE("VTK unstructured grid reads back in meshio", "[io][vtk]") {
     cmd << "/usr/bin/python3 " << JETPICK_SOURCE_DIR << "/tests/check_vtu.py " << file << " " << live;
     for (auto& row : A)
         for (double v : row) cmd << " " << v;
-    cmd << " " << m->dynamics.voxel << " " << m->material.crackStrainFull;
+    cmd << " " << m->dynamics.voxelSize << " " << m->material.crackStrainFull;
     CHECK(shell(cmd.str()) == 0);
     // The .pvd collection lists both time steps.
     std::ifstream pvd(dir / "rock.pvd");
@@ -113,7 +113,7 @@ TEST_CASE("rock.vdb round trip", "[io][vdb]") {
     writeRockVdb(file, *m);
     double voxel = 0;
     const auto damage = readVdbFloatGrid(file, "damage", voxel);
-    CHECK(voxel == Approx(m->dynamics.voxel));
+    CHECK(voxel == Approx(m->dynamics.voxelSize));
     REQUIRE(damage.size() == m->numCells);
     const CellFields f = cellFields(*m);
     size_t eroded = 0;

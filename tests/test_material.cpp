@@ -78,8 +78,11 @@ TEST_CASE("Drucker-Prager apex return for hydrostatic tension", "[material]") {
 }
 
 TEST_CASE("von Mises limit (phi = 0) never returns to an apex", "[material]") {
-    const RockMaterial m =
-        makeRockMaterial(2456, 29.57e9, 0.26, 37.48e6, 3.0e6, 20, 0.0, 0.0, 1.0, 0.01, 0.99, 0.2, 0.5e-3);
+    RockConstants frictionless = rockConstantsFromScene(RockDesc{});
+    frictionless.frictionAngle = 0.0;
+    frictionless.dilationAngle = 0.0;
+    frictionless.residualCohesion = 1.0;
+    const RockMaterial m = makeRockMaterial(frictionless, 0.5e-3);
     Sym6 s{200e6, 200e6, 200e6, 30e6, 0, 0};
     double epsP = 0;
     REQUIRE(returnDruckerPrager(m, 1.0, s, epsP));

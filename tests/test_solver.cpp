@@ -18,7 +18,7 @@ namespace {
 
 /// A block driven hard enough that cells go plastic, crack and erode.
 std::unique_ptr<RockModel> violentBlock() {
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     auto m = buildRockModel(box(20, 18, 16), studyRock(), d);
     std::mt19937 rng(11);
     for (size_t n = 0; n < m->numNodes; ++n) {
@@ -96,7 +96,7 @@ TEST_CASE("compression specimen: energy balance and the UCS", "[solver][energy]"
 
 TEST_CASE("erosion removes the cell and its orphaned nodes", "[solver][erosion]") {
     // A lone cell pulled apart along x erodes once its crack opens; all eight nodes go with it.
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     auto m = buildRockModel({{0, 0, 0}}, studyRock(), d);
     VelocityBoundary left{"left", {}, 0, -0.5, 0.0, 0.0}, right{"right", {}, 0, 0.5, 0.0, 0.0};
     for (size_t n = 0; n < m->numNodes; ++n)
@@ -123,9 +123,9 @@ TEST_CASE("a cracked cell erodes at its crack strain threshold, or at full damag
     // The lone cell pulled apart at 1 m/s: the elongation at erosion over the cell edge is the
     // crack strain at erosion plus the elastic strain at the tensile strength (sigma_t / E).
     auto strainAtErosion = [](double threshold) {
-        RockDynamics d;
-        d.voxel = 0.5e-3; // the cell edge studyRock()'s crack band is for
-        auto m = buildRockModel({{0, 0, 0}}, studyRock(d.voxel), d);
+        RockDynamics d = test::studyDynamics();
+        d.voxelSize = 0.5e-3; // the cell edge studyRock()'s crack band is for
+        auto m = buildRockModel({{0, 0, 0}}, studyRock(d.voxelSize), d);
         m->material.erosionCrackStrain = threshold;
         VelocityBoundary left{"left", {}, 0, -0.5, 0.0, 0.0}, right{"right", {}, 0, 0.5, 0.0, 0.0};
         for (size_t n = 0; n < m->numNodes; ++n)
@@ -137,7 +137,7 @@ TEST_CASE("a cracked cell erodes at its crack strain threshold, or at full damag
             t += m->dt;
         }
         REQUIRE(m->erodedCells == 1);
-        return std::pair{t * 1.0 / d.voxel, m->material.crackStrainFull};
+        return std::pair{t * 1.0 / d.voxelSize, m->material.crackStrainFull};
     };
     const RockMaterial mat = studyRock();
     const double elastic = mat.tensileStrength / mat.youngs;
@@ -154,13 +154,13 @@ TEST_CASE("dashpot boundary absorbs a plane P wave", "[solver][boundary]") {
     // A laterally constrained bar, driven for a short pulse at x = 0, with a Lysmer dashpot
     // rho c_p A at the far end: the wave leaves and almost nothing comes back.
     const RockMaterial mat = studyRock();
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     const int nx = 160;
     auto m = buildRockModel(box(nx, 1, 1), mat, d);
     VelocityBoundary drive{"drive", {}, 0, 0.05, 0.0, 0.0}, ry{"ry", {}, 1, 0.0, 0.0, 0.0},
         rz{"rz", {}, 2, 0.0, 0.0, 0.0};
     const double c = std::sqrt(mat.pWaveModulus / mat.density);
-    const double area = d.voxel * d.voxel / 4.0; // each of the 4 end nodes carries a quarter face
+    const double area = d.voxelSize * d.voxelSize / 4.0; // each of the 4 end nodes carries a quarter face
     for (size_t n = 0; n < m->numNodes; ++n) {
         const Ijk& p = m->topology.nodeIjk[n];
         ry.nodes.push_back(uint32_t(n));
@@ -169,12 +169,12 @@ TEST_CASE("dashpot boundary absorbs a plane P wave", "[solver][boundary]") {
         if (p.i == nx) m->dashpots.push_back({uint32_t(n), {mat.density * c * area, 0.0, 0.0}});
     }
     m->velocityBoundaries = {drive, ry, rz};
-    const double pulse = 20 * d.voxel / c;
+    const double pulse = 20 * d.voxelSize / c;
     while (m->time < pulse) rockStep(*m);
     m->velocityBoundaries[0].velocity = 0.0; // the driven end now holds still
     updateEnergy(*m);
     const double injected = m->energy.externalWork;
-    while (m->time < pulse + 1.6 * nx * d.voxel / c) rockStep(*m);
+    while (m->time < pulse + 1.6 * nx * d.voxelSize / c) rockStep(*m);
     updateEnergy(*m);
     // Energy left in the bar after the wave has reached the far end: the reflection.
     const double left = m->energy.internal + m->energy.kinetic;
@@ -186,7 +186,7 @@ TEST_CASE("dashpot boundary absorbs a plane P wave", "[solver][boundary]") {
 }
 
 TEST_CASE("non-finite state is reported with step and place", "[solver][health]") {
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     auto m = buildRockModel(box(4, 4, 4), studyRock(), d);
     rockStep(*m);
     m->vy[7] = std::nan("");
@@ -202,7 +202,7 @@ TEST_CASE("non-finite state is reported with step and place", "[solver][health]"
 
 TEST_CASE("sparse topology: tables agree with the voxel index", "[solver][topology]") {
     std::vector<Ijk> cells = {{0, 0, 0}, {1, 0, 0}, {5, 5, 5}, {-3, 2, 1}, {1, 0, 0}};
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     auto m = buildRockModel(cells, studyRock(), d);
     CHECK(m->numCells == 4); // duplicates merge
     CHECK(m->numNodes == 12 + 8 + 8);
@@ -240,7 +240,7 @@ std::vector<Ijk> raggedCells() {
 } // namespace
 
 TEST_CASE("column runs and node segments cover the topology exactly", "[solver][topology]") {
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     auto m = buildRockModel(raggedCells(), studyRock(), d);
     const RockTopology& t = m->topology;
     // Every cell in exactly one run, in order; a run's nodes are the cells' corners.
@@ -299,7 +299,7 @@ TEST_CASE("column runs and node segments cover the topology exactly", "[solver][
 }
 
 TEST_CASE("the vectorised node phase gives the index-table forces", "[solver][topology]") {
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     auto m = buildRockModel(raggedCells(), studyRock(), d);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> stress(-5e6, 5e6);
@@ -335,7 +335,7 @@ TEST_CASE("the vectorised cell phase gives each cell its elastic stress incremen
     // every cell's stress after one step is lambda tr(de) I + 2 G de, with de = sym(grad v) dt from
     // its eight nodes at the centre, dN_a/dx = (xi_a, eta_a, zeta_a) / (4 h). The ragged block has
     // runs of every length, so the lanes' masked remainders are covered.
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     d.bulkViscosity = 0.0;
     const RockMaterial mat = studyRock();
     auto m = buildRockModel(raggedCells(), mat, d);
@@ -349,7 +349,7 @@ TEST_CASE("the vectorised cell phase gives each cell its elastic stress incremen
     const std::vector<double> vx(m->vx.data(), m->vx.data() + m->numNodes),
         vy(m->vy.data(), m->vy.data() + m->numNodes), vz(m->vz.data(), m->vz.data() + m->numNodes);
     rockStep(*m);
-    const double h = d.voxel, dt = m->dt;
+    const double h = d.voxelSize, dt = m->dt;
     double worst = 0, scale = 0;
     for (size_t e = 0; e < m->numCells; ++e) {
         double L[3][3] = {};
@@ -427,7 +427,7 @@ TEST_CASE("cells a rebuild adds beside a twisted face start without hourglass fo
     // twist. Hourglass forces from total displacements would start the new cells with the energy
     // of that twist, and the account would gain it from nothing; in rate form they start at zero,
     // and the balance closes to the time integration's error.
-    RockDynamics d;
+    RockDynamics d = test::studyDynamics();
     RockMaterial mat = studyRock();
     mat.kappa0 = mat.kappaResidual = 1e30; // elastic: all energy stays stored or kinetic
     mat.tensileStrength = 1e30;
@@ -453,7 +453,7 @@ TEST_CASE("cells a rebuild adds beside a twisted face start without hourglass fo
         for (int q = 0; q < 8; ++q) H += hex::gamma(0, q) * b->ux[b->topology.cellNodes[8 * e + size_t(q)]];
         twist = std::max(twist, std::abs(H));
     }
-    REQUIRE(twist > 1e-6 * d.voxel); // far above round-off
+    REQUIRE(twist > 1e-6 * d.voxelSize); // far above round-off
     for (int s = 0; s < 200; ++s) rockStep(*b);
     updateEnergy(*b);
     EnergyAccount e = b->energy;
@@ -468,9 +468,9 @@ TEST_CASE("a rebuilt rock's new cells start unstrained, also beside an eroded ga
     // at rest. New cells at i = -2, -1 in both rows: a row of new nodes whose first old node is a
     // removed one starts at rest. Reaching across the gap to the fragment would give the new cells
     // of row j = 0 a strain of order one against those of row j = 1.
-    RockDynamics d;
-    d.voxel = 0.5e-3;
-    const double h = d.voxel;
+    RockDynamics d = test::studyDynamics();
+    d.voxelSize = 0.5e-3;
+    const double h = d.voxelSize;
     auto a = buildRockModel(box(6, 2, 1), studyRock(h), d);
     for (size_t e = 0; e < a->numCells; ++e) {
         const Ijk& c = a->topology.cellIjk[e];

@@ -4,11 +4,25 @@
 
 namespace jetpick {
 
+RockConstants rockConstantsFromScene(const RockDesc& r) {
+    RockConstants c;
+    c.density = r.density;
+    c.youngs = r.youngsModulus;
+    c.poisson = r.poissonRatio;
+    c.ucs = r.ucs;
+    c.tensileStrength = r.tensileStrength;
+    c.fractureEnergy = r.fractureEnergy;
+    c.frictionAngle = r.frictionAngle;
+    c.dilationAngle = r.dilationAngle;
+    c.residualCohesion = r.residualCohesion;
+    c.softeningPlasticStrain = r.softeningPlasticStrain;
+    c.erosionDamage = r.erosionDamage;
+    c.erosionPlasticStrain = r.erosionPlasticStrain;
+    return c;
+}
+
 RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel, double cutDepth) {
-    RockMaterial m =
-        makeRockMaterial(r.density, r.youngsModulus, r.poissonRatio, r.ucs, r.tensileStrength,
-                         r.fractureEnergy, r.frictionAngle, r.dilationAngle, r.residualCohesion,
-                         r.softeningPlasticStrain, r.erosionDamage, r.erosionPlasticStrain, voxel);
+    RockMaterial m = makeRockMaterial(rockConstantsFromScene(r), voxel);
     // In a cut, the strain holds at the reference edge; a cell of edge `voxel` erodes at the same
     // opening, so the criterion does not move with the resolution (as the crack band keeps G_f).
     const double reference = r.erosionReferenceDepths * cutDepth;
@@ -19,7 +33,7 @@ RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel, double cutDe
 
 RockDynamics rockDynamicsFromScene(const RockDesc& r) {
     RockDynamics d;
-    d.voxel = r.voxelSize;
+    d.voxelSize = r.voxelSize;
     d.massScaling = r.massScaling;
     d.hourglassCoefficient = r.hourglassCoefficient;
     d.bulkViscosity = r.bulkViscosity;

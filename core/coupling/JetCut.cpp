@@ -238,7 +238,7 @@ JetStepReport JetCut::step(RockModel& rock, const Vec3& tip, const Vec3& pickVel
 }
 
 void JetCut::placeWalls(const RockModel& rock, const Vec3& tip, const Vec3& pickVelocity, bool rockChanged) {
-    const double h = rock.dynamics.voxel;
+    const double h = rock.dynamics.voxelSize;
     // Cells eroded out of the wall's reach leave it as it is (once there is a wall).
     const bool built = mEroded != ~size_t(0);
     if (built && !rockChanged && rock.erodedCells != mEroded && mWall.intact(rock))
@@ -361,7 +361,7 @@ void JetCut::removeStray(const Vec3& tip, const Vec3& pickVelocity) {
 }
 
 void JetCut::countLeaks(const RockModel& rock, const Vec3& tip) {
-    const double h = rock.dynamics.voxel;
+    const double h = rock.dynamics.voxelSize;
     const auto& p = mFluid->particles();
     size_t inSteel = 0;
     for (size_t i = 0; i < p.size(); ++i)

@@ -49,7 +49,7 @@ void PorePressure::loads(const RockModel& rock, const std::vector<WetCell>& wet,
 
     // The loads in cell order, so that they do not depend on the order the water came in.
     std::sort(mReached.begin(), mReached.end());
-    const double quarterFace = 0.25 * rock.dynamics.voxel * rock.dynamics.voxel;
+    const double quarterFace = 0.25 * rock.dynamics.voxelSize * rock.dynamics.voxelSize;
     for (const uint32_t e : mReached) {
         const double effective = crackDamage(e) * mPressure[e];
         mMaxEffective = std::max(mMaxEffective, effective);

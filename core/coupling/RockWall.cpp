@@ -87,7 +87,7 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
     mCells.clear();
     mOffset.clear();
     mSlot.clear();
-    const double h = rock.dynamics.voxel;
+    const double h = rock.dynamics.voxelSize;
     const int n = std::max(1, int(std::lround(h / mSpacing)));
     const double s = h / n;
     // Cells within `reach` of a point of a cell lie within `layers` cells of it.
@@ -228,7 +228,7 @@ bool RockWall::intact(const RockModel& rock) const {
 }
 
 void RockWall::follow(const RockModel& rock, sph::WallParticles& wall) const {
-    const double h = rock.dynamics.voxel;
+    const double h = rock.dynamics.voxelSize;
     std::vector<std::array<double, 6>> motion(mCells.size());
 #pragma omp parallel
     {
@@ -258,7 +258,7 @@ bool liveCell(const RockModel& rock, const Ijk& c) {
 }
 
 bool inIntactRock(const RockModel& rock, double x, double y, double z) {
-    const double inv = 1.0 / rock.dynamics.voxel;
+    const double inv = 1.0 / rock.dynamics.voxelSize;
     return liveCell(rock, {int(std::floor(x * inv)), int(std::floor(y * inv)), int(std::floor(z * inv))});
 }
 

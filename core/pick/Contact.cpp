@@ -6,7 +6,7 @@
 namespace jetpick {
 
 double contactStiffness(const RockModel& rock, double scale, double pickModulus) {
-    const double h = rock.dynamics.voxel, k = scale * 0.1 * rock.material.pWaveModulus * h;
+    const double h = rock.dynamics.voxelSize, k = scale * 0.1 * rock.material.pWaveModulus * h;
     return pickModulus > 0.0 ? std::min(k, pickModulus * h) : k;
 }
 
@@ -23,7 +23,7 @@ void PickContact::refresh(const RockModel& m, const Vec3& tip, double surfaceZ, 
     mCandidates.clear();
     Vec3 lo, hi;
     mGeometry.boxBelow(surfaceZ + reach - tip[2], reach, lo, hi);
-    const double h = m.dynamics.voxel;
+    const double h = m.dynamics.voxelSize;
     int a[3], b[3];
     for (int i = 0; i < 3; ++i) {
         a[i] = static_cast<int>(std::floor((tip[i] + lo[i]) / h));
@@ -43,7 +43,7 @@ void PickContact::refresh(const RockModel& m, const Vec3& tip, double surfaceZ, 
 Vec3 PickContact::apply(RockModel& m, const Vec3& tip, const Vec3& velocity) {
     mInContact = 0;
     mDeepest = 0;
-    const double h = m.dynamics.voxel, nodeShare = m.cellMass / 8.0;
+    const double h = m.dynamics.voxelSize, nodeShare = m.cellMass / 8.0;
     Vec3 onPick = {0, 0, 0};
     for (uint32_t n : mCandidates) {
         const int cells = m.nodeCellCount[n];

@@ -7,7 +7,8 @@
 namespace jetpick {
 
 CutBand cutBand(const BandSpec& s) {
-    const double h = s.voxel, margin = s.bandDepths * s.depth;
+    if (!(s.voxelSize > 0.0)) throw std::invalid_argument("band: the cell edge (voxelSize) must be positive");
+    const double h = s.voxelSize, margin = s.bandDepths * s.depth;
     auto cellsIn = [h](double length) {
         return std::max(1, static_cast<int>(std::floor(length / h + 1e-9)));
     };
@@ -45,7 +46,7 @@ void applyBandBoundary(RockModel& m, const CutBand& b, const std::string& kind, 
     m.velocityBoundaries.clear();
     m.dashpots.clear();
     const int lo[3] = {b.lo.i, b.lo.j, b.lo.k}, hi[3] = {b.hi.i, b.hi.j, b.hi.k};
-    const double h = m.dynamics.voxel;
+    const double h = m.dynamics.voxelSize;
     const double rho = m.material.density * m.dynamics.massScaling;
     const double nu = m.material.poisson;
     const double cp = m.pWaveSpeed, cs = cp * std::sqrt((1.0 - 2.0 * nu) / (2.0 * (1.0 - nu)));

@@ -17,7 +17,7 @@
 namespace jetpick {
 
 struct BandSpec {
-    double voxel = 0.5e-3;      ///< cell edge h, m
+    double voxelSize = 0;       ///< cell edge h, m
     double depth = 10e-3;       ///< cutting depth d, m
     double travel = 80e-3;      ///< length of the cut, m
     double bandDepths = 3.0;    ///< margin around the cut, in cutting depths

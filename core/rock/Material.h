@@ -76,31 +76,46 @@ inline double dpBeta(double angleDeg) {
     return t / std::sqrt(9.0 + 12.0 * t * t);
 }
 
+/// The rock's constants as a scene gives them (SI, angles in degrees), from which the model's
+/// constants are derived (makeRockMaterial()). No defaults here: the scene's (scene/SceneDesc.h)
+/// are the only ones, through rockConstantsFromScene() (convert/FromScene.h).
+struct RockConstants {
+    double density = 0;                ///< kg/m^3
+    double youngs = 0;                 ///< Pa
+    double poisson = 0;                ///< -
+    double ucs = 0;                    ///< uniaxial compressive strength, Pa
+    double tensileStrength = 0;        ///< sigma_t, Pa
+    double fractureEnergy = 0;         ///< G_f, J/m^2
+    double frictionAngle = 0;          ///< Drucker-Prager friction angle, degrees
+    double dilationAngle = 0;          ///< plastic potential angle, degrees
+    double residualCohesion = 0;       ///< residual kappa over kappa0, -
+    double softeningPlasticStrain = 0; ///< equivalent plastic strain at the residual cohesion, -
+    double erosionDamage = 0;          ///< -
+    double erosionPlasticStrain = 0;   ///< -
+};
+
 /// Builds the model constants. `cellEdge` (m) sets the crack band.
-inline RockMaterial makeRockMaterial(double density, double youngs, double poisson, double ucs,
-                                     double tensileStrength, double fractureEnergy, double frictionDeg,
-                                     double dilationDeg, double residualCohesion, double softeningStrain,
-                                     double erosionDamage, double erosionPlasticStrain, double cellEdge) {
+inline RockMaterial makeRockMaterial(const RockConstants& c, double cellEdge) {
     RockMaterial m;
-    m.density = density;
-    m.youngs = youngs;
-    m.poisson = poisson;
-    m.bulk = youngs / (3.0 * (1.0 - 2.0 * poisson));
-    m.shear = youngs / (2.0 * (1.0 + poisson));
-    m.lambda = youngs * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson));
+    m.density = c.density;
+    m.youngs = c.youngs;
+    m.poisson = c.poisson;
+    m.bulk = c.youngs / (3.0 * (1.0 - 2.0 * c.poisson));
+    m.shear = c.youngs / (2.0 * (1.0 + c.poisson));
+    m.lambda = c.youngs * c.poisson / ((1.0 + c.poisson) * (1.0 - 2.0 * c.poisson));
     m.pWaveModulus = m.lambda + 2.0 * m.shear;
-    m.beta = dpBeta(frictionDeg);
-    m.betaPsi = dpBeta(dilationDeg);
-    m.kappa0 = ucs * (1.0 / std::sqrt(3.0) - m.beta);
-    m.kappaResidual = residualCohesion * m.kappa0;
-    m.softeningStrain = softeningStrain;
-    m.tensileStrength = tensileStrength;
-    m.fractureEnergy = fractureEnergy;
-    m.crackStrainFull = 2.0 * fractureEnergy / (tensileStrength * cellEdge);
-    m.invSofteningStrain = 1.0 / softeningStrain;
+    m.beta = dpBeta(c.frictionAngle);
+    m.betaPsi = dpBeta(c.dilationAngle);
+    m.kappa0 = c.ucs * (1.0 / std::sqrt(3.0) - m.beta);
+    m.kappaResidual = c.residualCohesion * m.kappa0;
+    m.softeningStrain = c.softeningPlasticStrain;
+    m.tensileStrength = c.tensileStrength;
+    m.fractureEnergy = c.fractureEnergy;
+    m.crackStrainFull = 2.0 * c.fractureEnergy / (c.tensileStrength * cellEdge);
+    m.invSofteningStrain = 1.0 / c.softeningPlasticStrain;
     m.invCrackStrainFull = 1.0 / m.crackStrainFull;
-    m.erosionDamage = erosionDamage;
-    m.erosionPlasticStrain = erosionPlasticStrain;
+    m.erosionDamage = c.erosionDamage;
+    m.erosionPlasticStrain = c.erosionPlasticStrain;
     return m;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 // Building the rock over a set of cells and rebuilding it over a moved window: the topology, the
 // arrays, the mass, the stable step and the work blocks; the state carried from the old window.
@@ -19,7 +20,7 @@ namespace {
 /// kernels: column j is minus the nodal force for a unit value of dof j.
 void probeCell(const RockMaterial& mat, const RockDynamics& dyn, double hgStiffness, double viscousCoeff,
                Eigen::MatrixXd& K, Eigen::MatrixXd& C) {
-    const double h = dyn.voxel;
+    const double h = dyn.voxelSize;
     K.setZero(24, 24);
     C.setZero(24, 24);
     for (int j = 0; j < 24; ++j) {
@@ -58,7 +59,7 @@ void probeCell(const RockMaterial& mat, const RockDynamics& dyn, double hgStiffn
 }
 
 double hourglassStiffness(const RockMaterial& mat, const RockDynamics& dyn) {
-    return dyn.hourglassCoefficient * mat.pWaveModulus * dyn.voxel / 8.0;
+    return dyn.hourglassCoefficient * mat.pWaveModulus * dyn.voxelSize / 8.0;
 }
 
 } // namespace
@@ -74,10 +75,10 @@ void timeStepBounds(const RockMaterial& mat, const RockDynamics& dyn, double& cr
                     double& withViscosity) {
     const double rho = scaledDensity(mat, dyn);
     const double c = std::sqrt(mat.pWaveModulus / rho);
-    const double viscous = dyn.bulkViscosity * rho * c * dyn.voxel;
+    const double viscous = dyn.bulkViscosity * rho * c * dyn.voxelSize;
     Eigen::MatrixXd K, C;
     probeCell(mat, dyn, hourglassStiffness(mat, dyn), viscous, K, C);
-    const double me = rho * std::pow(dyn.voxel, 3) / 8.0;
+    const double me = rho * std::pow(dyn.voxelSize, 3) / 8.0;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigK(K, Eigen::EigenvaluesOnly);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigC(C, Eigen::EigenvaluesOnly);
     const double omega = std::sqrt(eigK.eigenvalues().maxCoeff() / me);
@@ -97,6 +98,12 @@ double criticalTimeStep(const RockMaterial& material, const RockDynamics& dynami
 
 std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const RockMaterial& material,
                                           const RockDynamics& dynamics) {
+    if (!(dynamics.voxelSize > 0.0) || !(dynamics.massScaling > 0.0) ||
+        !(dynamics.hourglassCoefficient >= 0.0) || !(dynamics.bulkViscosity >= 0.0) ||
+        !(dynamics.timeStepSafety > 0.0 && dynamics.timeStepSafety <= 1.0))
+        throw std::invalid_argument(
+            "rock: the dynamics need a positive cell edge and mass scaling, non-negative "
+            "hourglass and bulk viscosity coefficients and a time step safety in (0, 1]");
     auto m = std::make_unique<RockModel>();
     m->material = material;
     m->dynamics = dynamics;
@@ -106,7 +113,7 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
 
     const double rho = scaledDensity(material, dynamics);
     m->pWaveSpeed = std::sqrt(material.pWaveModulus / rho);
-    m->cellMass = rho * std::pow(dynamics.voxel, 3);
+    m->cellMass = rho * std::pow(dynamics.voxelSize, 3);
     m->hourglassStiffness = hourglassStiffness(material, dynamics);
     double viscous;
     timeStepBounds(material, dynamics, m->criticalDt, viscous);
@@ -165,7 +172,7 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
 
 std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vector<Ijk>& cells) {
     auto m = buildRockModel(cells, old.material, old.dynamics);
-    const double volume = std::pow(old.dynamics.voxel, 3), nodeShare = old.cellMass / 8.0;
+    const double volume = std::pow(old.dynamics.voxelSize, 3), nodeShare = old.cellMass / 8.0;
     const double invHg = old.hourglassStiffness > 0 ? 1.0 / old.hourglassStiffness : 0.0;
     // Stored energy of the cells carried over, and kinetic energy (half-step velocities) of the
     // nodes with their old and new masses: the differences are what leaves with the window.

@@ -20,7 +20,7 @@ double EnergyAccount::balanceErrorRel() const {
 }
 
 void updateEnergy(RockModel& m) {
-    const double volume = std::pow(m.dynamics.voxel, 3), nodeShare = m.cellMass / 8.0;
+    const double volume = std::pow(m.dynamics.voxelSize, 3), nodeShare = m.cellMass / 8.0;
     const size_t nc = m.numCells, nn = m.numNodes;
     std::vector<double> cellSum(numBlocks(nc), 0.0);
 #pragma omp parallel for schedule(static)

@@ -13,7 +13,7 @@ double erosionPhase(RockModel& m) {
     double removedHourglass = 0.0;
     const size_t nb = m.cellBlockRuns.size() - 1;
     const double nodeShare = m.cellMass / 8.0;
-    const double volume = std::pow(m.dynamics.voxel, 3);
+    const double volume = std::pow(m.dynamics.voxelSize, 3);
     const std::vector<CellRun>& runs = m.topology.cellRuns;
     for (size_t b = 0; b < nb; ++b) {
         if (m.cellBlockSums[kCellSums * b + 2] == 0.0) continue;

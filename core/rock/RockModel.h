@@ -39,13 +39,14 @@ class NumericalError : public std::runtime_error {
     double time;
 };
 
-/// Settings of the rock dynamics (beyond the material).
+/// Settings of the rock dynamics (beyond the material). No defaults: the scene's are the only ones
+/// (rockDynamicsFromScene(), convert/FromScene.h); buildRockModel() refuses settings out of range.
 struct RockDynamics {
-    double voxel = 0.5e-3;             ///< cell edge h, m
-    double massScaling = 1.0;          ///< density multiplier, -
-    double hourglassCoefficient = 0.1; ///< c_hg, -
-    double bulkViscosity = 0.06;       ///< linear bulk viscosity C1, -
-    double timeStepSafety = 0.9;       ///< fraction of the critical step, -
+    double voxelSize = 0;            ///< cell edge h, m
+    double massScaling = 0;          ///< density multiplier, -
+    double hourglassCoefficient = 0; ///< c_hg, -
+    double bulkViscosity = 0;        ///< linear bulk viscosity C1, -
+    double timeStepSafety = 0;       ///< fraction of the critical step, in (0, 1]
 };
 
 /// A set of nodes whose velocity component is prescribed: v = velocity * min(t / rampTime, 1).
@@ -186,9 +187,9 @@ void updateEnergy(RockModel& model);
 /// Position of node n (undeformed), m.
 inline void nodePosition(const RockModel& m, size_t n, double x[3]) {
     const Ijk& p = m.topology.nodeIjk[n];
-    x[0] = p.i * m.dynamics.voxel;
-    x[1] = p.j * m.dynamics.voxel;
-    x[2] = p.k * m.dynamics.voxel;
+    x[0] = p.i * m.dynamics.voxelSize;
+    x[1] = p.j * m.dynamics.voxelSize;
+    x[2] = p.k * m.dynamics.voxelSize;
 }
 
 /// Per-cell fields for output, one value per cell.

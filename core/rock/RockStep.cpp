@@ -36,7 +36,7 @@ GatherView gatherView(const RockModel& m) {
                  m.sxz.data(),
                  m.bulkStress.data(),
                  {},
-                 0.25 * m.dynamics.voxel * m.dynamics.voxel};
+                 0.25 * m.dynamics.voxelSize * m.dynamics.voxelSize};
     for (int i = 0; i < 12; ++i) g.hg[i] = m.hourglass[i].data();
     return g;
 }
@@ -538,7 +538,7 @@ static_assert(kChunk % lanes::kWidth == 0 && kChunk <= 64, "a chunk's flags fit 
 }
 
 void cellPhase(RockModel& m) {
-    const double h = m.dynamics.voxel, dt = m.dt;
+    const double h = m.dynamics.voxelSize, dt = m.dt;
     const double volume = h * h * h;
     const double viscous =
         m.dynamics.bulkViscosity * scaledDensity(m.material, m.dynamics) * m.pWaveSpeed * h;

@@ -28,7 +28,7 @@ CutExtent cutExtent(const SceneDesc& s, const PickGeometry& geometry) {
     const PickDesc& p = s.pick;
     const double h = r.voxelSize, d = p.depth;
     CutExtent e;
-    e.band.voxel = h;
+    e.band.voxelSize = h;
     e.band.depth = d;
     e.band.travel = p.travel;
     e.band.bandDepths = r.bandDepths;

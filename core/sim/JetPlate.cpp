@@ -192,7 +192,7 @@ JetBlockResult runJetOnBlock(const SceneDesc& scene, double pressure, double len
     // A free block 16 x 16 x 6 cells, its top face at z = 0.
     const double h = scene.rock.voxelSize;
     RockDynamics dyn = rockDynamicsFromScene(scene.rock);
-    dyn.voxel = h;
+    dyn.voxelSize = h;
     auto rock = buildRockModel(boxCells({-8, -8, -6}, {8, 8, 0}), rockMaterialFromScene(scene.rock, h), dyn);
 
     // The column on a square lattice, half a spacing above the top.

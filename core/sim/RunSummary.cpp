@@ -133,7 +133,7 @@ RunSummary summarizeCut(const SceneDesc& scene, const CutSimulation& cut, const 
     c.windowMoves = cut.windowRebuilds();
     c.erodedCells = report.removed.size();
     c.erodedByTension = rock.erodedByCrack;
-    c.voxel = scene.rock.voxelSize;
+    c.voxelSize = scene.rock.voxelSize;
     c.erosionCrackStrain = rock.material.erosionCrackStrain;
     c.timeStep = rock.dt;
     c.criticalTimeStep = rock.criticalDt;
@@ -180,7 +180,7 @@ RunSummary summarizeSpecimen(const SceneDesc& scene, const SpecimenTest& test, c
     r.nodes = rock.numNodes;
     r.erodedCells = rock.erodedCells;
     r.removedNodes = rock.removedNodes;
-    r.voxel = scene.rock.voxelSize;
+    r.voxelSize = scene.rock.voxelSize;
     r.timeStep = rock.dt;
     r.criticalTimeStep = rock.criticalDt;
     r.massScaling = scene.rock.massScaling;

@@ -73,7 +73,7 @@ struct CutRecord {
            penaltyStiffness = 0; ///< m/s, -, -, -, J, N/m
     // The rock's window.
     size_t windowCellsMax = 0, windowMoves = 0, erodedCells = 0, erodedByTension = 0;
-    double voxel = 0, erosionCrackStrain = 0, timeStep = 0, criticalTimeStep = 0, bytesPerCell = 0;
+    double voxelSize = 0, erosionCrackStrain = 0, timeStep = 0, criticalTimeStep = 0, bytesPerCell = 0;
     std::optional<JetRecord> jet;
 };
 
@@ -85,7 +85,7 @@ struct SpecimenRecord {
     double dissipatedPerArea = 0;        ///< J/m^2
     double length = 0, crossSection = 0; ///< m, m^2
     size_t cells = 0, nodes = 0, erodedCells = 0, removedNodes = 0;
-    double voxel = 0, timeStep = 0, criticalTimeStep = 0, massScaling = 0, bytesPerCell = 0;
+    double voxelSize = 0, timeStep = 0, criticalTimeStep = 0, massScaling = 0, bytesPerCell = 0;
 };
 
 struct RunSummary {
