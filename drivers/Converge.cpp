@@ -21,13 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 
 /// One `jetpick run` of the ladder.
-struct LadderRun {
-    std::string name;              ///< LEVEL-rK or LEVEL-rK-alone
-    std::string level;             ///< the preset
-    std::vector<std::string> sets; ///< the user's overrides, the repeat's depth, jet.mode=none for a twin
-    std::string sceneText;         ///< base scene and overrides, resolved, without the preset
-    std::string resolvedText;      ///< its scene.resolved.toml: the scene with the preset
-};
+/// A run of the ladder: LEVEL-rK or LEVEL-rK-alone, its preset the level, its overrides the user's,
+/// the repeat's depth and, for a twin, jet.mode=none.
+using LadderRun = StudyRun;
 
 /// What converge compares between levels: each taken from one run's summary, or (the decrease
 /// rate) from a run and its pick-alone twin.
@@ -134,7 +130,7 @@ int convergeCommand(const ConvergeOptions& opt) {
                 for (int twin = 0; twin < (withJet ? 2 : 1); ++twin) {
                     LadderRun r;
                     r.name = fmt::format("{}-r{}{}", level, k + 1, twin ? "-alone" : "");
-                    r.level = level;
+                    r.fidelity = level;
                     r.sets = opt.sets;
                     if (opt.repeats > 1)
                         r.sets.push_back(fmt::format("pick.depth_mm={}", depths[size_t(k)] * 1e3));
@@ -168,14 +164,10 @@ int convergeCommand(const ConvergeOptions& opt) {
                                 " of a converge ladder: scene and overrides, resolved (the "
                                 "preset goes on the command line).\n" +
                                 r.sceneText);
-            if (opt.resume && completedOnScene(out + "/runs/" + r.name, r.resolvedText)) continue;
-            std::vector<std::string> args = {exe, "run", root + "/scenes/" + r.name + ".toml", "--fidelity",
-                                             r.level};
-            for (const std::string& s : r.sets) args.insert(args.end(), {"--set", s});
-            args.insert(args.end(),
-                        {"--out", root + "/runs/" + r.name, "--threads", std::to_string(threads), "--quiet"});
-            children.push_back({r.name, args, root + "/runs/" + r.name + ".log", "runs/" + r.name + ".log"});
         }
+        std::vector<const StudyRun*> all;
+        for (const LadderRun& r : runs) all.push_back(&r);
+        children = pendingRuns(all, exe, root, threads, opt.resume, opt.quiet);
     } catch (const std::exception& e) {
         std::cerr << "jetpick: " << e.what() << "\n";
         return kIo;

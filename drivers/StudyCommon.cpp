@@ -72,6 +72,31 @@ std::map<std::string, std::string> runChildren(const std::vector<ChildRun>& chil
     return failures;
 }
 
+std::vector<std::string> studyRunArguments(const std::string& exe, const StudyRun& r, const std::string& root,
+                                           int threads) {
+    const std::string at = root.empty() ? "" : root + "/";
+    std::vector<std::string> a = {exe, "run", at + "scenes/" + r.name + ".toml"};
+    if (!r.fidelity.empty()) a.insert(a.end(), {"--fidelity", r.fidelity});
+    for (const std::string& s : r.sets) a.insert(a.end(), {"--set", s});
+    a.insert(a.end(), {"--out", at + "runs/" + r.name, "--threads", std::to_string(threads), "--quiet"});
+    return a;
+}
+
+std::vector<ChildRun> pendingRuns(const std::vector<const StudyRun*>& runs, const std::string& exe,
+                                  const std::string& root, int threads, bool resume, bool quiet) {
+    std::vector<ChildRun> children;
+    for (const StudyRun* r : runs) {
+        const std::string dir = root + "/runs/" + r->name;
+        if (resume && runCompleted(dir)) {
+            if (resolvedSceneIn(dir) == r->resolvedText) continue; // completed on this scene
+            if (!quiet) std::cout << r->name << ": completed on another scene (changed since); run again\n";
+        }
+        children.push_back(
+            {r->name, studyRunArguments(exe, *r, root, threads), dir + ".log", "runs/" + r->name + ".log"});
+    }
+    return children;
+}
+
 std::string selfExecutable() {
     try {
         return std::filesystem::canonical("/proc/self/exe").string();

@@ -20,6 +20,27 @@ struct ChildRun {
     std::string logShown;          ///< how a failure message names the log
 };
 
+/// One run of a study (a sweep or a converge ladder).
+struct StudyRun {
+    std::string name;              ///< its folder under runs/ and its scene under scenes/
+    std::string fidelity;          ///< the preset on its command line ("" for none)
+    std::vector<std::string> sets; ///< the overrides, in order
+    std::string sceneText;    ///< scenes/NAME.toml: base scene and overrides, resolved, without the preset
+    std::string resolvedText; ///< the scene.resolved.toml it ends with: the scene with the preset
+};
+
+/// The `jetpick run` argument vector of a study run, as a user would type it: its scene file, the
+/// preset, the overrides again (so that an explicit resolution knob wins over the preset), its folder
+/// and the threads. Paths under `root` ("": relative to the study's folder).
+std::vector<std::string> studyRunArguments(const std::string& exe, const StudyRun& run,
+                                           const std::string& root, int threads);
+
+/// The child processes of the runs still to run in the study folder `root` (absolute): with
+/// `resume`, a run that completed on the scene it would run now is skipped, and one that completed
+/// on another scene runs again (said unless `quiet`).
+std::vector<ChildRun> pendingRuns(const std::vector<const StudyRun*>& runs, const std::string& exe,
+                                  const std::string& root, int threads, bool resume, bool quiet);
+
 /// Runs `children`, `jobs` at a time, and waits for all of them; prints one line per finished
 /// child unless `quiet`. Returns the failures: name -> "failed (exit N, see LOG)".
 std::map<std::string, std::string> runChildren(const std::vector<ChildRun>& children, int jobs, bool quiet);

@@ -24,14 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct SweepRun {
-    std::string name;
+struct SweepRun : StudyRun {
     bool baseline = false;           ///< added as another run's pick alone
-    std::vector<std::string> sets;   ///< the overrides, in order
     std::vector<std::string> values; ///< the swept values ("" for an added baseline)
     int baselineOf = -1;             ///< index of its pick-alone run; -1 without a jet
-    std::string sceneText;           ///< base scene and overrides, resolved, without the preset
-    std::string resolvedText;        ///< its scene.resolved.toml: the scene with the preset
 };
 
 /// --resume after the sweep's runs were renumbered (a value added to a list, a list reordered, more
@@ -121,18 +117,6 @@ std::string aloneKey(SceneDesc scene) {
 }
 
 /// The `jetpick run` arguments of a run, with paths under `root` ("" for relative ones).
-std::vector<std::string> runArguments(const std::string& exe, const SweepRun& r, const SweepOptions& opt,
-                                      const std::string& root, int threads) {
-    const std::string at = root.empty() ? "" : root + "/";
-    std::vector<std::string> a = {exe, "run", at + "scenes/" + r.name + ".toml"};
-    if (!opt.fidelity.empty()) a.insert(a.end(), {"--fidelity", opt.fidelity});
-    // The overrides again, so that an explicit resolution knob wins over the preset as on the
-    // command line.
-    for (const std::string& s : r.sets) a.insert(a.end(), {"--set", s});
-    a.insert(a.end(), {"--out", at + "runs/" + r.name, "--threads", std::to_string(threads), "--quiet"});
-    return a;
-}
-
 /// results.csv from the runs' summaries.
 void writeResults(const std::string& out, const SweepPlan& plan, const std::vector<SweepRun>& runs,
                   const std::map<std::string, std::string>& failures) {
@@ -217,6 +201,7 @@ int sweepCommand(const SweepOptions& opt) {
         for (size_t k = 0; k < points.size(); ++k) {
             SweepRun r;
             r.name = fmt::format("run-{:04d}", k + 1);
+            r.fidelity = opt.fidelity;
             r.sets = points[k].overrides;
             r.values = points[k].values;
             SceneDesc scene;
@@ -246,6 +231,7 @@ int sweepCommand(const SweepOptions& opt) {
             if (it == alone.end()) {
                 SweepRun b;
                 b.name = fmt::format("alone-{:04d}", ++added);
+                b.fidelity = opt.fidelity;
                 b.baseline = true;
                 b.sets = runs[k].sets;
                 b.sets.push_back("jet.mode=none");
@@ -289,7 +275,7 @@ int sweepCommand(const SweepOptions& opt) {
             index << "," << (r.baselineOf >= 0 ? runs[size_t(r.baselineOf)].name : "") << ",scenes/" << r.name
                   << ".toml,runs/" << r.name << "\n";
             std::string line;
-            for (const std::string& a : runArguments(exe, r, opt, "", threads))
+            for (const std::string& a : studyRunArguments(exe, r, "", threads))
                 line += (line.empty() ? "" : " ") + shellQuote(a);
             commands << line << " > runs/" << r.name << ".log 2>&1\n";
         }
@@ -334,28 +320,16 @@ int sweepCommand(const SweepOptions& opt) {
             return kIo;
         }
     }
-    std::vector<size_t> pending;
-    for (size_t k = 0; k < runs.size(); ++k) {
-        const std::string dir = out + "/runs/" + runs[k].name;
-        if (opt.resume && runCompleted(dir)) {
-            if (resolvedSceneIn(dir) == runs[k].resolvedText) continue; // completed on this scene
-            if (!opt.quiet)
-                std::cout << runs[k].name
-                          << ": completed on another scene (the sweep changed since); run again\n";
-        }
-        pending.push_back(k);
-    }
+    const std::string root = fs::absolute(out).string();
+    std::vector<const StudyRun*> all;
+    for (const SweepRun& r : runs) all.push_back(&r);
+    const std::vector<ChildRun> children = pendingRuns(all, exe, root, threads, opt.resume, opt.quiet);
     if (!opt.quiet)
         std::cout << fmt::format(
                          "{}: {} runs ({} added pick-alone), {} to run, {} at a time on {} thread{} each\n",
-                         opt.file, runs.size(), baselines, pending.size(), opt.jobs, threads,
+                         opt.file, runs.size(), baselines, children.size(), opt.jobs, threads,
                          threads == 1 ? "" : "s")
                   << std::flush;
-    const std::string root = fs::absolute(out).string();
-    std::vector<ChildRun> children;
-    for (size_t k : pending)
-        children.push_back({runs[k].name, runArguments(exe, runs[k], opt, root, threads),
-                            root + "/runs/" + runs[k].name + ".log", "runs/" + runs[k].name + ".log"});
     const std::map<std::string, std::string> failures = runChildren(children, opt.jobs, opt.quiet);
 
     // 4. The results, from the summaries alone.
