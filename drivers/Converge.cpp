@@ -12,7 +12,6 @@
 #include <fmt/core.h>
 #include <iostream>
 #include <map>
-#include <omp.h>
 #include <sstream>
 
 namespace jetpick::driver {
@@ -147,9 +146,7 @@ int convergeCommand(const ConvergeOptions& opt) {
         return kBadInput;
     }
 
-    const int total = opt.threads > 0 ? opt.threads : omp_get_num_procs();
-    const int threads = std::max(1, total / opt.jobs);
-    const std::string exe = selfExecutable();
+    const auto [exe, threads] = studyProcesses(opt.threads, opt.jobs);
     const std::string out = opt.out;
     const std::string root = fs::absolute(out).string();
 

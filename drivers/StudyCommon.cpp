@@ -3,12 +3,14 @@
 #include "SceneFile.h"
 #include "scene/Fidelity.h"
 
+#include <algorithm>
 #include <chrono>
 #include <fcntl.h>
 #include <filesystem>
 #include <fmt/core.h>
 #include <fstream>
 #include <iostream>
+#include <omp.h>
 #include <spawn.h>
 #include <sstream>
 #include <sys/wait.h>
@@ -95,6 +97,11 @@ std::vector<ChildRun> pendingRuns(const std::vector<const StudyRun*>& runs, cons
             {r->name, studyRunArguments(exe, *r, root, threads), dir + ".log", "runs/" + r->name + ".log"});
     }
     return children;
+}
+
+StudyProcesses studyProcesses(int threads, int jobs) {
+    const int total = threads > 0 ? threads : omp_get_num_procs();
+    return {selfExecutable(), std::max(1, total / jobs)};
 }
 
 std::string selfExecutable() {

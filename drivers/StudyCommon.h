@@ -45,6 +45,14 @@ std::vector<ChildRun> pendingRuns(const std::vector<const StudyRun*>& runs, cons
 /// child unless `quiet`. Returns the failures: name -> "failed (exit N, see LOG)".
 std::map<std::string, std::string> runChildren(const std::vector<ChildRun>& children, int jobs, bool quiet);
 
+/// How a study's runs are started: this program's path, and the threads of each of `jobs` runs at
+/// once out of `threads` in all (0: every core), at least 1.
+struct StudyProcesses {
+    std::string exe;
+    int threads = 1;
+};
+StudyProcesses studyProcesses(int threads, int jobs);
+
 /// This program's own path, for running it again as a child.
 std::string selfExecutable();
 

@@ -15,7 +15,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <omp.h>
 #include <set>
 #include <sstream>
 
@@ -252,9 +251,7 @@ int sweepCommand(const SweepOptions& opt) {
         return kBadInput;
     }
 
-    const int total = opt.threads > 0 ? opt.threads : omp_get_num_procs();
-    const int threads = std::max(1, total / opt.jobs);
-    const std::string exe = selfExecutable();
+    const auto [exe, threads] = studyProcesses(opt.threads, opt.jobs);
 
     // 2. The run list: index, scenes, command lines, the job array.
     const std::string out = opt.out;

@@ -22,6 +22,14 @@ inline RockMaterial studyRock(double voxel = 0.5e-3) {
     return makeRockMaterial(rockConstantsFromScene(RockDesc{}), voxel);
 }
 
+/// The study's sandstone with some of its constants changed by `change(RockConstants&)`.
+template <class Change>
+RockMaterial studyRockWith(Change change, double voxel) {
+    RockConstants c = rockConstantsFromScene(RockDesc{});
+    change(c);
+    return makeRockMaterial(c, voxel);
+}
+
 /// The dynamics of the scene's rock (rockDynamicsFromScene(RockDesc{})) on cells of edge `voxel`.
 inline RockDynamics studyDynamics(double voxel = 0.5e-3) {
     RockDynamics d = rockDynamicsFromScene(RockDesc{});

@@ -1,4 +1,5 @@
 // The rock as a wall for the water: which cells and points take part, erosion, and the load.
+#include "WaterSupport.h"
 #include "convert/FromScene.h"
 #include "coupling/JetCut.h"
 #include "coupling/PickWall.h"
@@ -448,32 +449,22 @@ TEST_CASE("no water passes through intact rock at the presets' particle-to-cell 
                             fluid.particles().append(cx + (i - 3.5) * dx, cy + (j - 3.5) * dx, (k + 1.0) * dx,
                                                      v * std::sin(t), 0.0, -v * std::cos(t), density, 0.0);
                 const sph::FluidTotals before = fluid.totals();
-                std::array<double, 3> impulse{0, 0, 0};
-                double time = 0, deepest = 1.0, scale = 0;
-                while (time < 15e-6) {
-                    fluid.computeRates();
-                    const double dt = fluid.stableTimeStep();
-                    fluid.advance(dt);
-                    for (size_t k = 0; k < fluid.wall().size(); ++k) {
-                        impulse[0] += fluid.wallForceX()[k] * dt;
-                        impulse[1] += fluid.wallForceY()[k] * dt;
-                        impulse[2] += fluid.wallForceZ()[k] * dt;
-                        scale += std::abs(fluid.wallForceZ()[k]) * dt;
-                    }
-                    time += dt;
-                    const auto& p = fluid.particles();
-                    for (size_t i = 0; i < p.size(); ++i)
-                        if (p.x[i] > 0.0 && p.x[i] < 8 * h && p.y[i] > 0.0 &&
-                            p.y[i] < 8 * h) // over the block
-                            deepest = std::min(deepest, p.z[i]);
-                }
+                double deepest = 1.0;
+                const test::WallImpulse walls =
+                    test::stepAgainstWalls(fluid, 15e-6, [&](const sph::ParticleSet& p) {
+                        for (size_t i = 0; i < p.size(); ++i)
+                            if (p.x[i] > 0.0 && p.x[i] < 8 * h && p.y[i] > 0.0 &&
+                                p.y[i] < 8 * h) // over the block
+                                deepest = std::min(deepest, p.z[i]);
+                    });
                 const sph::FluidTotals after = fluid.totals();
                 INFO("cell / spacing " << ratio << ", tilt " << tilt << ", density " << density
                                        << ": deepest " << deepest * 1e3 << " mm, stopped "
                                        << fluid.stoppedAtWall());
                 CHECK(deepest >= 0.0);
                 for (size_t a = 0; a < 3; ++a)
-                    CHECK(std::abs(after.momentum[a] - before.momentum[a] + impulse[a]) < 1e-12 * scale);
+                    CHECK(std::abs(after.momentum[a] - before.momentum[a] + walls.impulse[a]) <
+                          1e-12 * walls.scale);
             }
 }
 

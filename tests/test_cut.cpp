@@ -34,11 +34,8 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     // round-off, because the internal forces of every cell sum to zero. The round-off is that of
     // the node sums of the hourglass forces, which are summed in float: a random walk of about
     // eps_float |Q| dt per force term and step, whose spread is tracked below.
-    RockConstants strong = rockConstantsFromScene(RockDesc{});
-    strong.ucs = 1e12;
-    strong.tensileStrength = 1e11;
-    strong.fractureEnergy = 1e9;
-    const RockMaterial mat = makeRockMaterial(strong, 1e-3);
+    const RockMaterial mat = test::studyRockWith(
+        [](RockConstants& c) { c.ucs = 1e12, c.tensileStrength = 1e11, c.fractureEnergy = 1e9; }, 1e-3);
     RockDynamics dyn = test::studyDynamics();
     dyn.voxelSize = 1e-3;
     auto rock = buildRockModel(boxCells({0, -6, -8}, {12, 6, 0}), mat, dyn);

@@ -78,11 +78,9 @@ TEST_CASE("Drucker-Prager apex return for hydrostatic tension", "[material]") {
 }
 
 TEST_CASE("von Mises limit (phi = 0) never returns to an apex", "[material]") {
-    RockConstants frictionless = rockConstantsFromScene(RockDesc{});
-    frictionless.frictionAngle = 0.0;
-    frictionless.dilationAngle = 0.0;
-    frictionless.residualCohesion = 1.0;
-    const RockMaterial m = makeRockMaterial(frictionless, 0.5e-3);
+    const RockMaterial m = test::studyRockWith(
+        [](RockConstants& c) { c.frictionAngle = 0.0, c.dilationAngle = 0.0, c.residualCohesion = 1.0; },
+        0.5e-3);
     Sym6 s{200e6, 200e6, 200e6, 30e6, 0, 0};
     double epsP = 0;
     REQUIRE(returnDruckerPrager(m, 1.0, s, epsP));

@@ -1,5 +1,6 @@
 // The water's SPH: kernel properties, the EOS against its Hugoniot, the cell list against brute
 // force, and the rates against a direct O(N^2) evaluation of the same equations.
+#include "WaterSupport.h"
 #include "sph/CellList.h"
 #include "sph/Eos.h"
 #include "sph/Fluid.h"
@@ -664,23 +665,14 @@ TEST_CASE("water on a wall: the wall's force is the water's momentum change, and
     addPlate(fluid, 1.5e-3, dx);
     addColumn(fluid, 0.4e-3, 1.0e-3, 0.6 * dx, v, dx);
     const FluidTotals before = fluid.totals();
-    std::array<double, 3> impulse{0, 0, 0};
-    double impulseScale = 0, lowest = 1.0, t = 0;
-    while (t < 6e-6) { // the column's length / v is 2.9 us: all of it has turned by then
-        fluid.computeRates();
-        const double dt = fluid.stableTimeStep();
-        fluid.advance(dt);
-        for (size_t k = 0; k < fluid.wall().size(); ++k) {
-            impulse[0] += fluid.wallForceX()[k] * dt;
-            impulse[1] += fluid.wallForceY()[k] * dt;
-            impulse[2] += fluid.wallForceZ()[k] * dt;
-            impulseScale += std::abs(fluid.wallForceZ()[k]) * dt;
-        }
-        const auto& p = fluid.particles();
+    double lowest = 1.0;
+    // The column's length / v is 2.9 us: all of it has turned by 6 us.
+    const test::WallImpulse walls = test::stepAgainstWalls(fluid, 6e-6, [&](const ParticleSet& p) {
         for (size_t i = 0; i < p.size(); ++i)
             if (std::abs(p.x[i]) < 1.4e-3 && std::abs(p.y[i]) < 1.4e-3) lowest = std::min(lowest, p.z[i]);
-        t += dt;
-    }
+    });
+    const std::array<double, 3>& impulse = walls.impulse;
+    const double impulseScale = walls.scale;
     const FluidTotals after = fluid.totals();
     // The water's momentum change plus the wall's impulse is zero, to round-off.
     REQUIRE(impulseScale > 0.5 * before.momentum[2] * -1.0);
@@ -752,8 +744,9 @@ TEST_CASE("water driven into a solid stops at its face, slides along it, and the
     fp.spacing = 0.1e-3;
     const double dx = fp.spacing, v = 200.0, g = 1e10;
     struct Outcome {
-        double lowest = 1.0, impulseScale = 0, time = 0;
-        std::array<double, 3> impulse{0, 0, 0}, external{0, 0, 0};
+        double lowest = 1.0, time = 0;
+        test::WallImpulse walls;
+        std::array<double, 3> external{0, 0, 0};
         FluidTotals before, after;
         size_t stopped = 0;
     };
@@ -776,12 +769,7 @@ TEST_CASE("water driven into a solid stops at its face, slides along it, and the
             const double dt = std::min(fluid.stableTimeStep(), 2e-9);
             o.external[2] -= fluid.mass() * g * double(fluid.particles().size()) * dt;
             fluid.advance(dt);
-            for (size_t k = 0; k < fluid.wall().size(); ++k) {
-                o.impulse[0] += fluid.wallForceX()[k] * dt;
-                o.impulse[1] += fluid.wallForceY()[k] * dt;
-                o.impulse[2] += fluid.wallForceZ()[k] * dt;
-                o.impulseScale += std::abs(fluid.wallForceZ()[k]) * dt;
-            }
+            test::addWallImpulse(o.walls, fluid, dt);
             const auto& p = fluid.particles();
             for (size_t i = 0; i < p.size(); ++i)
                 if (std::abs(p.x[i]) < 1.4e-3 && std::abs(p.y[i]) < 1.4e-3)
@@ -800,11 +788,11 @@ TEST_CASE("water driven into a solid stops at its face, slides along it, and the
     // is the body force's impulse less the wall's.
     CHECK(held.lowest >= 0.0);
     CHECK(held.stopped > 0);
-    REQUIRE(held.impulseScale > 0.5 * std::abs(held.external[2]));
+    REQUIRE(held.walls.scale > 0.5 * std::abs(held.external[2]));
     for (size_t a = 0; a < 3; ++a) {
         INFO("component " << a);
-        CHECK(std::abs(held.after.momentum[a] - held.before.momentum[a] + held.impulse[a] -
-                       held.external[a]) < 1e-12 * held.impulseScale);
+        CHECK(std::abs(held.after.momentum[a] - held.before.momentum[a] + held.walls.impulse[a] -
+                       held.external[a]) < 1e-12 * held.walls.scale);
     }
     // The stop takes the normal velocity only: the drops slide on with their tangential momentum
     // (what the pairs change of it is small), and do not fall.

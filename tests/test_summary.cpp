@@ -125,7 +125,7 @@ TEST_CASE("a cut's summary: the contract's keys, the units, the spectrum's note,
     JetRecord jet;
     jet.forceOnRockAlongJet = 251.0;
     jet.particlesMax = 850;
-    jet.removedOverpacked = 12;
+    jet.removed.overpacked = 12;
     jet.exitFromTip = {1e-3, 0.0, 2e-3};
     jet.particleSpacing = 0.33e-3;
     jet.poreEffectiveMax = 2e6;

@@ -170,6 +170,15 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
     return m;
 }
 
+namespace {
+/// What a cell and a node carry into a rebuilt window, besides the float arrays.
+constexpr PaddedArray<double> RockModel::*kCellState[] = {
+    &RockModel::sxx, &RockModel::syy, &RockModel::szz,           &RockModel::sxy,
+    &RockModel::syz, &RockModel::sxz, &RockModel::plasticStrain, &RockModel::crackStrain};
+constexpr PaddedArray<double> RockModel::*kNodeState[] = {&RockModel::ux, &RockModel::uy, &RockModel::uz,
+                                                          &RockModel::vx, &RockModel::vy, &RockModel::vz};
+} // namespace
+
 std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vector<Ijk>& cells) {
     auto m = buildRockModel(cells, old.material, old.dynamics);
     const double volume = std::pow(old.dynamics.voxelSize, 3), nodeShare = old.cellMass / 8.0;
@@ -190,14 +199,7 @@ std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vec
     for (size_t e = 0; e < m->numCells; ++e) {
         const uint32_t o = old.index->cellIndex(m->topology.cellIjk[e]);
         if (o == kNoIndex || old.status[o] != static_cast<uint8_t>(CellStatus::Active)) continue;
-        m->sxx[e] = old.sxx[o];
-        m->syy[e] = old.syy[o];
-        m->szz[e] = old.szz[o];
-        m->sxy[e] = old.sxy[o];
-        m->syz[e] = old.syz[o];
-        m->sxz[e] = old.sxz[o];
-        m->plasticStrain[e] = old.plasticStrain[o];
-        m->crackStrain[e] = old.crackStrain[o];
+        for (const auto field : kCellState) (m.get()->*field)[e] = (old.*field)[o];
         for (int i = 0; i < 12; ++i) m->hourglass[i][e] = old.hourglass[i][o];
         m->bulkStress[e] = old.bulkStress[o];
         m->strength[e] = old.strength[o];
@@ -233,12 +235,7 @@ std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vec
             }
             continue;
         }
-        m->ux[n] = old.ux[o];
-        m->uy[n] = old.uy[o];
-        m->uz[n] = old.uz[o];
-        m->vx[n] = old.vx[o];
-        m->vy[n] = old.vy[o];
-        m->vz[n] = old.vz[o];
+        for (const auto field : kNodeState) (m.get()->*field)[n] = (old.*field)[o];
         kineticNew += 0.5 * m->nodeCellCount[n] * nodeShare *
                       (m->vx[n] * m->vx[n] + m->vy[n] * m->vy[n] + m->vz[n] * m->vz[n]);
     }

@@ -58,13 +58,7 @@ JetRecord jetRecord(const SceneDesc& scene, const JetCut& jet, const std::vector
     r.pushedByPick = jet.pushedByPick();
     r.particlesMax = jet.peakParticles();
     r.particlesFinal = jet.fluid().particles().size();
-    const WaterRemovals& removed = jet.removed();
-    r.removedOutside = removed.outside;
-    r.removedSettled = removed.settled;
-    r.removedSqueezed = removed.squeezed;
-    r.removedCompressed = removed.compressed;
-    r.removedOverpacked = removed.overpacked;
-    r.removedEscaped = removed.escaped;
+    r.removed = jet.removed();
     r.compressedDensity = jet.compressedDensity();
     r.densityMax = jet.densityMax();
     r.wallParticlesFinal = jet.wallParticles();

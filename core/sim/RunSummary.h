@@ -6,6 +6,7 @@
 
 #include "analysis/CutAnalysis.h"
 #include "analysis/Spectrum.h"
+#include "coupling/JetCut.h"
 #include "rock/RockModel.h"
 #include "scene/SceneDesc.h"
 
@@ -43,8 +44,7 @@ struct JetRecord {
     size_t pickWallParticles = 0, particlesInPickMax = 0, particlesInRockMax = 0, stoppedAtWall = 0;
     double stopHeat = 0; ///< J
     size_t pushedByPick = 0, particlesMax = 0, particlesFinal = 0;
-    size_t removedOutside = 0, removedSettled = 0, removedSqueezed = 0, removedCompressed = 0,
-           removedOverpacked = 0, removedEscaped = 0;
+    WaterRemovals removed;                        ///< particles removed, by rule
     double compressedDensity = 0, densityMax = 0; ///< kg/m^3
     size_t wallParticlesFinal = 0, waterSteps = 0;
     double waterTime = 0; ///< s
