@@ -1,8 +1,8 @@
 // Writers: VTK read back with an independent reader (meshio), rock.vdb round trip, run folder.
 #include "Output.h"
-#include "TestSupport.h"
 #include "convert/FromScene.h"
 #include "sim/Specimen.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -70,8 +70,8 @@ TEST_CASE("VTK poly data of the water reads back with an independent parser", "[
             csv << x[i] << "," << y[i] << "," << z[i] << "," << vx[i] << "," << vy[i] << "," << vz[i] << ","
                 << p[i] * 1e-6 << "," << rho[i] << "\n";
     }
-    CHECK(shell("/usr/bin/python3 " + std::string(JETPICK_SOURCE_DIR) + "/tests/check_vtp.py " + file + " " +
-                (dir / "expected.csv").string()) == 0);
+    CHECK(shell("/usr/bin/python3 " + std::string(JETPICK_SOURCE_DIR) + "/tests/checks/check_vtp.py " + file +
+                " " + (dir / "expected.csv").string()) == 0);
     // Rock and water of one time in one series, as two parts.
     writePvd((dir / "s.pvd").string(), {{0.0, "rock.vtu"}, {0.0, "water.vtp"}}, {0, 1});
     std::ifstream pvd(dir / "s.pvd");
@@ -92,7 +92,7 @@ TEST_CASE("VTK unstructured grid reads back in meshio", "[io][vtk]") {
     writePvd((dir / "rock.pvd").string(), {{0.0, "rock.vtu"}, {1e-3, "rock.vtu"}});
     std::ostringstream cmd;
     cmd.precision(17);
-    cmd << "/usr/bin/python3 " << JETPICK_SOURCE_DIR << "/tests/check_vtu.py " << file << " " << live;
+    cmd << "/usr/bin/python3 " << JETPICK_SOURCE_DIR << "/tests/checks/check_vtu.py " << file << " " << live;
     for (auto& row : A)
         for (double v : row) cmd << " " << v;
     cmd << " " << m->dynamics.voxelSize << " " << m->material.crackStrainFull;

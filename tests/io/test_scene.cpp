@@ -1,12 +1,12 @@
 // Scene files and overrides: every error path names file, line and key; round trips; the CLI's
 // exit codes and its promise to write nothing for bad input.
 #include "SceneFile.h"
-#include "TestSupport.h"
 #include "scene/Fidelity.h"
 #include "scene/ParamTable.h"
 #include "scene/SceneError.h"
 #include "sim/Cut.h"
 #include "sim/SceneCheck.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>

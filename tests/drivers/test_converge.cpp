@@ -1,7 +1,7 @@
 // `jetpick converge`: the ladder's runs, each level's means and errors against the reference
 // computed again here from the runs' own summaries, --resume, and bad input.
 #include "Converge.h"
-#include "TestSupport.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>

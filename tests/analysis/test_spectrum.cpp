@@ -1,6 +1,6 @@
 // Welch spectra of force histories: Parseval, a pure sine, scipy.signal.welch, and `jetpick spectrum`.
-#include "TestSupport.h"
 #include "analysis/Spectrum.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>

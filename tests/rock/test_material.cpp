@@ -1,6 +1,6 @@
 // Rock constitutive model: return mapping, apex, tension cutoff, softening law, crack band energy.
-#include "TestSupport.h"
 #include "rock/Material.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <random>

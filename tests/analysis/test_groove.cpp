@@ -1,7 +1,7 @@
 // Groove geometry, its mesh and files, and the force statistics of a cut.
 #include "GrooveMesh.h"
-#include "TestSupport.h"
 #include "analysis/CutAnalysis.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -46,7 +46,7 @@ TEST_CASE("groove PLY and STL read back with meshio", "[groove][io]") {
     const double volumeMm3 = mesh.enclosedVolume() * 1e9;
     for (const char* name : {"g.ply", "g.stl"}) {
         const std::string cmd =
-            fmt::format("/usr/bin/python3 {}/tests/check_mesh.py {} {} {} 1e-4", JETPICK_SOURCE_DIR,
+            fmt::format("/usr/bin/python3 {}/tests/checks/check_mesh.py {} {} {} 1e-4", JETPICK_SOURCE_DIR,
                         (dir / name).string(), mesh.triangles.size(), volumeMm3);
         CHECK(test::shell(cmd) == 0);
     }

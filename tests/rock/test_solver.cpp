@@ -1,8 +1,8 @@
 // The explicit rock solver: thread independence, energy balance, erosion, boundaries, health checks.
-#include "TestSupport.h"
 #include "rock/Hex.h"
 #include "rock/RockModel.h"
 #include "sim/Specimen.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -1,6 +1,6 @@
 // `jetpick groove`: the overlay table of several runs' grooves, and how many grooves a profile has.
 #include "Groove.h"
-#include "TestSupport.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>

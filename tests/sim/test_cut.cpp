@@ -1,9 +1,9 @@
 // The linear cut: contact forces, momentum, energy, the moving window.
-#include "TestSupport.h"
 #include "convert/FromScene.h"
 #include "rock/Band.h"
 #include "sim/Cut.h"
 #include "sim/Specimen.h"
+#include "support/TestSupport.h"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

@@ -2,7 +2,7 @@
 // through GNU parallel, and bad input.
 #include "SceneFile.h"
 #include "SweepFile.h"
-#include "TestSupport.h"
+#include "support/TestSupport.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>

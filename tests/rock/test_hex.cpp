@@ -1,7 +1,7 @@
 // The hexahedral cell: stiffness against closed forms, zero-energy modes, time step bound.
-#include "TestSupport.h"
 #include "rock/Hex.h"
 #include "rock/RockModel.h"
+#include "support/TestSupport.h"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>

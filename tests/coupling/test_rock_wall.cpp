@@ -1,0 +1,238 @@
+// The rock as a wall for the water: which cells and points take part, erosion, and the load.
+#include "convert/FromScene.h"
+#include "coupling/JetCut.h"
+#include "coupling/PickWall.h"
+#include "coupling/RockWall.h"
+#include "scene/Fidelity.h"
+#include "sim/Cut.h"
+#include "sim/JetPlate.h"
+#include "sim/Specimen.h"
+#include "support/TestSupport.h"
+#include "support/WaterSupport.h"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <map>
+#include <random>
+
+using namespace jetpick;
+
+namespace {
+/// Oracle: the sub-lattice points (spacing dx) of an nx x ny x nz block of cells h (top at z = 0)
+/// whose distance to the rock's surface is within `reach`; `distance` gives that distance for a
+/// point, or a negative value for a point that is not in the rock.
+template <class Distance>
+size_t pointsWithinReach(int nx, int ny, int nz, double h, double dx, double reach, Distance distance) {
+    const int n = int(std::lround(h / dx));
+    size_t count = 0;
+    for (int i = 0; i < nx * n; ++i)
+        for (int j = 0; j < ny * n; ++j)
+            for (int k = 0; k < nz * n; ++k) {
+                const double d = distance((i + 0.5) * dx, (j + 0.5) * dx, -(k + 0.5) * dx);
+                count += d >= 0.0 && d <= reach;
+            }
+    return count;
+}
+
+/// Distance of a point inside the block from its outer faces.
+double toBlockFaces(double x, double y, double z, double lx, double ly, double lz) {
+    return std::min({x, lx - x, y, ly - y, -z, z + lz});
+}
+} // namespace
+
+TEST_CASE("the wall is the sub-lattice within one support of the block's surface", "[coupling]") {
+    const double h = 1e-3, dx = 0.2e-3, reach = 0.48e-3;
+    auto rock = test::rockBlock(4, 3, 3, h);
+    RockWall rw(dx, reach);
+    sph::WallParticles wall;
+    rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
+    // Oracle: every sub-lattice point of the block within `reach` of its outer surface.
+    const size_t expected = pointsWithinReach(4, 3, 3, h, dx, reach, [](double x, double y, double z) {
+        return toBlockFaces(x, y, z, 4e-3, 3e-3, 3e-3);
+    });
+    CHECK(wall.size() == expected);
+    CHECK(rw.cells() == 4 * 3 * 3 - 2 * 1 * 1); // all but the two interior cells
+
+    // Erode a top cell: its neighbours' faces towards it become free and gain particles.
+    const size_t before = wall.size();
+    const uint32_t top = rock->index->cellIndex({1, 1, -1});
+    rock->status[top] = uint8_t(CellStatus::Eroded);
+    rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
+    for (size_t p = 0; p < wall.size(); ++p) REQUIRE(wall.owner[p] != top);
+    CHECK(wall.size() > before - 5 * 5 * 5); // lost at most the eroded cell's points, gained others
+    const uint32_t below = rock->index->cellIndex({1, 1, -2});
+    size_t belowCount = 0;
+    for (size_t p = 0; p < wall.size(); ++p) belowCount += wall.owner[p] == below;
+    CHECK(belowCount == 5 * 5 * 2); // now on the surface: the two sub-layers within reach of its top
+    // The points a cell keeps are remembered per pattern of absent neighbours from one rebuild to
+    // the next: a fresh wall, which works each pattern out anew, is the same.
+    RockWall fresh(dx, reach);
+    sph::WallParticles again;
+    fresh.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, again);
+    REQUIRE(again.size() == wall.size());
+    for (size_t p = 0; p < wall.size(); ++p) {
+        REQUIRE(again.owner[p] == wall.owner[p]);
+        REQUIRE(again.x[p] == wall.x[p]);
+        REQUIRE(again.z[p] == wall.z[p]);
+    }
+}
+
+TEST_CASE("erosion out of the wall's reach leaves it intact; a rebuild gives the same wall", "[coupling]") {
+    // A 12-cell-long block, the wall's region over its first four cells only.
+    const double h = 1e-3, dx = 0.25e-3, reach = 0.6e-3;
+    auto rock = test::rockBlock(12, 4, 3, h);
+    const Box region{{0.0, -1.0, -1.0}, {4e-3, 1.0, 1.0}};
+    RockWall rw(dx, reach);
+    sph::WallParticles wall;
+    rw.rebuild(*rock, region, wall);
+    REQUIRE(rw.intact(*rock));
+    // The grown region reaches the cells up to x = 5 mm, their neighbours one more: a top cell at
+    // x = 8..9 mm is out of reach.
+    rock->status[rock->index->cellIndex({8, 1, -1})] = uint8_t(CellStatus::Eroded);
+    CHECK(rw.intact(*rock));
+    sph::WallParticles again;
+    RockWall fresh(dx, reach);
+    fresh.rebuild(*rock, region, again);
+    REQUIRE(again.size() == wall.size());
+    for (size_t p = 0; p < wall.size(); ++p) {
+        REQUIRE(again.owner[p] == wall.owner[p]);
+        REQUIRE(again.x[p] == wall.x[p]);
+        REQUIRE(again.y[p] == wall.y[p]);
+        REQUIRE(again.z[p] == wall.z[p]);
+    }
+    // A top cell next to the region's last cells changes the wall, and intact() says so.
+    rock->status[rock->index->cellIndex({5, 1, -1})] = uint8_t(CellStatus::Eroded);
+    CHECK_FALSE(rw.intact(*rock));
+    fresh.rebuild(*rock, region, again);
+    CHECK(again.size() != wall.size());
+}
+
+TEST_CASE("a support longer than a cell: the wall reaches into the cells below the surface", "[coupling]") {
+    // 0.5 mm cells, 0.25 mm water (support 0.6 mm): the wall is two cells deep.
+    const double h = 0.5e-3, dx = 0.25e-3, reach = 0.6e-3;
+    auto rock = test::rockBlock(6, 5, 5, h);
+    RockWall rw(dx, reach);
+    sph::WallParticles wall;
+    rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
+    CHECK(wall.size() == pointsWithinReach(6, 5, 5, h, dx, reach, [](double x, double y, double z) {
+              return toBlockFaces(x, y, z, 3e-3, 2.5e-3, 2.5e-3);
+          }));
+    // Erode a corner cell of the top: the points under its edges and its corner are at the
+    // Euclidean distance from it, not at a face's.
+    rock->status[rock->index->cellIndex({0, 0, -1})] = uint8_t(CellStatus::Eroded);
+    rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
+    CHECK(wall.size() == pointsWithinReach(6, 5, 5, h, dx, reach, [&](double x, double y, double z) {
+              if (x < h && y < h && z > -h) return -1.0; // in the eroded cell
+              const double gx = std::max(0.0, x - h), gy = std::max(0.0, y - h), gz = std::max(0.0, -h - z);
+              return std::min(toBlockFaces(x, y, z, 3e-3, 2.5e-3, 2.5e-3),
+                              std::sqrt(gx * gx + gy * gy + gz * gz));
+          }));
+}
+
+TEST_CASE("a rock eroded at random: the wall is every point of a live cell within reach of a dead one",
+          "[coupling]") {
+    // Oracle: for each live cell, each sub-lattice point's Euclidean distance to the nearest cell
+    // that is eroded or outside the block, over a cube of cells around it; no masks, no box.
+    const double h = 1e-3;
+    const int nx = 9, ny = 7, nz = 6;
+    std::mt19937 rng(7);
+    for (const double reach : {0.45e-3, 1.3e-3}) { // one layer of neighbours (masks), then two
+        auto rock = test::rockBlock(nx, ny, nz, h);
+        // A third of the cells eroded: single cells inside the rock whose only dead neighbours
+        // are diagonal ones are common, and edges and corners of every kind.
+        std::bernoulli_distribution erode(0.3);
+        for (size_t e = 0; e < rock->numCells; ++e)
+            if (erode(rng)) rock->status[e] = uint8_t(CellStatus::Eroded);
+        const double dx = 0.25e-3;
+        RockWall rw(dx, reach);
+        sph::WallParticles wall;
+        rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, wall);
+
+        const auto liveAt = [&](int i, int j, int k) {
+            if (i < 0 || j < 0 || k < -nz || i >= nx || j >= ny || k >= 0) return false;
+            return rock->status[rock->index->cellIndex({i, j, k})] == uint8_t(CellStatus::Active);
+        };
+        const int n = int(std::lround(h / dx)), span = int(std::ceil(reach / h));
+        std::map<uint32_t, size_t> expected; // points per owning cell
+        size_t total = 0;
+        for (int i = 0; i < nx; ++i)
+            for (int j = 0; j < ny; ++j)
+                for (int k = -nz; k < 0; ++k) {
+                    if (!liveAt(i, j, k)) continue;
+                    size_t count = 0;
+                    for (int a = 0; a < n; ++a)
+                        for (int b = 0; b < n; ++b)
+                            for (int q = 0; q < n; ++q) {
+                                const double p[3] = {(i + (a + 0.5) / n) * h, (j + (b + 0.5) / n) * h,
+                                                     (k + (q + 0.5) / n) * h};
+                                double best = 1e300;
+                                for (int u = i - span; u <= i + span; ++u)
+                                    for (int v = j - span; v <= j + span; ++v)
+                                        for (int w = k - span; w <= k + span; ++w) {
+                                            if (liveAt(u, v, w)) continue;
+                                            const double lo[3] = {u * h, v * h, w * h};
+                                            double d2 = 0;
+                                            for (int c = 0; c < 3; ++c) {
+                                                const double g =
+                                                    std::max({0.0, lo[c] - p[c], p[c] - lo[c] - h});
+                                                d2 += g * g;
+                                            }
+                                            best = std::min(best, d2);
+                                        }
+                                count += best <= reach * reach;
+                            }
+                    if (count) expected[rock->index->cellIndex({i, j, k})] = count;
+                    total += count;
+                }
+        std::map<uint32_t, size_t> got;
+        for (size_t p = 0; p < wall.size(); ++p) ++got[wall.owner[p]];
+        INFO("reach " << reach * 1e3 << " mm");
+        CHECK(wall.size() == total);
+        CHECK(got == expected);
+        CHECK(rw.cells() == expected.size());
+    }
+}
+
+TEST_CASE("the water's force goes to the cells' nodes in equal parts and adds up", "[coupling]") {
+    // A column of water at 100 m/s on a small block, one water step: the loads carry its force.
+    SceneDesc s;
+    const sph::FluidParams fp = fluidParamsFromScene(s.water);
+    sph::WcsphFluid fluid(fp);
+    auto rock = test::rockBlock(4, 4, 2, 1e-3);
+    RockWall rw(fp.spacing, fluid.kernel().support());
+    rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, fluid.wall());
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            for (int k = 0; k < 4; ++k)
+                fluid.particles().append(1.5e-3 + i * 0.2e-3, 1.5e-3 + j * 0.2e-3, (k + 0.6) * 0.2e-3, 0, 0,
+                                         -100.0, 1000.0 * (1.0 + 0.01 * (k == 0)), 0.0);
+    fluid.computeRates();
+    double fz = 0;
+    for (double f : fluid.wallForceZ()) fz += f;
+    REQUIRE(fz < 0.0); // pressed down
+    rw.accumulate(fluid, 2e-9);
+    rw.accumulate(fluid, 3e-9);
+    std::vector<NodeLoad> loads;
+    const auto total = rw.loads(*rock, 5e-9, loads);
+    CHECK(total[2] == Approx(fz).epsilon(1e-12));
+    double sum = 0;
+    for (const auto& l : loads) sum += l.f[2];
+    CHECK(sum == Approx(fz).epsilon(1e-12));
+    // Cleared after use.
+    CHECK(rw.loads(*rock, 5e-9, loads)[2] == 0.0);
+}
+
+TEST_CASE("a water column on a free block: what the water loses the rock gains", "[coupling][momentum]") {
+    SceneDesc s;
+    const JetBlockResult r = runJetOnBlock(s, 40e6, 1e-3, 1.0);
+    REQUIRE(r.rockSteps > 10);
+    CHECK(r.rockChange[2] < 0.0); // pushed down
+    for (size_t a = 0; a < 3; ++a) {
+        INFO("component " << a);
+        // The coupling is exact: the water's loss is the impulse the rock was given.
+        CHECK(std::abs(r.waterChange[a] + r.impulseToRock[a]) < 1e-12 * r.impulseScale);
+        // The rock turns it into momentum to its own conservation (float hourglass forces).
+        CHECK(std::abs(r.rockChange[a] - r.impulseToRock[a]) < 1e-8 * r.impulseScale);
+    }
+}
