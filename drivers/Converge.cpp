@@ -210,9 +210,8 @@ int convergeCommand(const ConvergeOptions& opt) {
                 const Quantity& q = *quantities[i];
                 double v = std::nan("");
                 if (q.needsJet) {
-                    const double fa = jsonBlock(alone, "force").value("cutting_mean_N", std::nan("")),
-                                 fj = jsonBlock(s, "force").value("cutting_mean_N", std::nan(""));
-                    if (fa != 0.0) v = 100.0 * (fa - fj) / fa;
+                    v = decreaseRatePct(jsonBlock(alone, "force").value("cutting_mean_N", std::nan("")),
+                                        jsonBlock(s, "force").value("cutting_mean_N", std::nan("")));
                 } else {
                     v = summaryValue(s, q);
                 }
@@ -298,11 +297,7 @@ int convergeCommand(const ConvergeOptions& opt) {
         std::cerr << "jetpick: " << e.what() << "\n";
         return kIo;
     }
-    if (!failures.empty()) {
-        for (const auto& [name, why] : failures)
-            std::cerr << "jetpick: converge: " << name << " " << why << "\n";
-        return kNumerical;
-    }
+    if (reportFailures("converge", failures)) return kNumerical;
     if (!opt.quiet) {
         std::cout << fmt::format("{:<10} {:>8}", "level", "wall_s");
         for (const Quantity* q : quantities)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fcntl.h>
 #include <filesystem>
 #include <fmt/core.h>
@@ -102,6 +103,17 @@ std::vector<ChildRun> pendingRuns(const std::vector<const StudyRun*>& runs, cons
 StudyProcesses studyProcesses(int threads, int jobs) {
     const int total = threads > 0 ? threads : omp_get_num_procs();
     return {selfExecutable(), std::max(1, total / jobs)};
+}
+
+double decreaseRatePct(double alone, double with) {
+    if (!std::isfinite(alone) || !std::isfinite(with) || alone == 0.0) return std::nan("");
+    return 100.0 * (alone - with) / alone;
+}
+
+bool reportFailures(const std::string& command, const std::map<std::string, std::string>& failures) {
+    for (const auto& [name, why] : failures)
+        std::cerr << "jetpick: " << command << ": " << name << " " << why << "\n";
+    return !failures.empty();
 }
 
 std::string selfExecutable() {

@@ -53,6 +53,13 @@ struct StudyProcesses {
 };
 StudyProcesses studyProcesses(int threads, int jobs);
 
+/// The decrease rate of the pick force, 100 (Fc alone - Fc) / Fc alone, %: NaN unless both means are
+/// finite and the pick alone's is not zero. The one place it is computed (sweep, converge).
+double decreaseRatePct(double aloneMean, double withJetMean);
+
+/// Says each failed run (`command`: "sweep", "converge") on stderr; true when there was one.
+bool reportFailures(const std::string& command, const std::map<std::string, std::string>& failures);
+
 /// This program's own path, for running it again as a child.
 std::string selfExecutable();
 

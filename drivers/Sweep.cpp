@@ -162,9 +162,8 @@ void writeResults(const std::string& out, const SweepPlan& plan, const std::vect
            << jsonNumber(jet, "force_on_rock_mean_N") << "," << jsonNumber(timing, "wall_s") << ",";
         if (r.baselineOf >= 0) {
             os << runs[size_t(r.baselineOf)].name << ",";
-            const double alone = meanFc(size_t(r.baselineOf)), with = meanFc(k);
-            if (std::isfinite(alone) && std::isfinite(with) && alone != 0.0)
-                os << fmt::format("{}", 100.0 * (alone - with) / alone);
+            const double rate = decreaseRatePct(meanFc(size_t(r.baselineOf)), meanFc(k));
+            if (std::isfinite(rate)) os << fmt::format("{}", rate);
         } else {
             os << ",";
         }
@@ -336,11 +335,7 @@ int sweepCommand(const SweepOptions& opt) {
         std::cerr << "jetpick: " << e.what() << "\n";
         return kIo;
     }
-    if (!failures.empty()) {
-        for (const auto& [name, why] : failures)
-            std::cerr << "jetpick: sweep: " << name << " " << why << "\n";
-        return kNumerical;
-    }
+    if (reportFailures("sweep", failures)) return kNumerical;
     if (!opt.quiet) std::cout << "results: " << out << "/results.csv\n";
     if (opt.plots && !drawPictures("plot_sweep.py", {out})) return kIo;
     return kOk;

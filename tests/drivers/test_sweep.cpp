@@ -1,6 +1,7 @@
 // Sweep files and `jetpick sweep`: the runs a file means, the baselines, --jobs, --resume, --expand
 // through GNU parallel, and bad input.
 #include "SceneFile.h"
+#include "StudyCommon.h"
 #include "SweepFile.h"
 #include "support/TestSupport.h"
 
@@ -42,6 +43,15 @@ double summaryFc(const fs::path& run) {
 const std::string kTiny = "[set]\n\"pick.travel_mm\" = 5\n\"pick.depth_mm\" = 8\n";
 
 } // namespace
+
+TEST_CASE("the decrease rate: 100 (alone - with) / alone, and none without a pick-alone force", "[sweep]") {
+    using jetpick::driver::decreaseRatePct;
+    CHECK(decreaseRatePct(400.0, 300.0) == 25.0);
+    CHECK(decreaseRatePct(400.0, 500.0) == -25.0); // the jet raised the force
+    CHECK(std::isnan(decreaseRatePct(0.0, 300.0)));
+    CHECK(std::isnan(decreaseRatePct(std::nan(""), 300.0)));
+    CHECK(std::isnan(decreaseRatePct(400.0, std::nan(""))));
+}
 
 TEST_CASE("a sweep is the product of its keys, the first varying slowest", "[sweep]") {
     const SweepPlan plan = parseSweepText("[set]\n\"pick.travel_mm\" = 40\n"
