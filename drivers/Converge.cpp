@@ -4,6 +4,7 @@
 #include "Plots.h"
 #include "SceneFile.h"
 #include "StudyCommon.h"
+#include "SweepFile.h"
 #include "scene/Fidelity.h"
 
 #include <algorithm>
@@ -76,7 +77,7 @@ std::string num(double x) {
 
 std::vector<double> repeatDepths(double depth, int repeats) {
     std::vector<double> d;
-    for (int k = 0; k < repeats; ++k) d.push_back(depth * (1.0 + 0.005 * (k - 0.5 * (repeats - 1))));
+    for (const double f : repeatFactors(repeats)) d.push_back(depth * f);
     return d;
 }
 

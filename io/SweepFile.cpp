@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <toml++/toml.h>
 
@@ -87,6 +89,11 @@ SweepPlan parseSweepText(const std::string& text, const std::string& name, const
             const std::filesystem::path p(s->get());
             plan.baseScene =
                 p.is_absolute() || dir.empty() ? p.string() : (std::filesystem::path(dir) / p).string();
+        } else if (key == "repeats") {
+            auto n = node.as_integer();
+            if (!n || n->get() < 1 || n->get() > 9)
+                throw InputError(name, line, key, "expected a whole number of runs per point, 1 to 9");
+            plan.repeats = int(n->get());
         } else if (key == "combine") {
             auto s = node.as_string();
             if (!s || (s->get() != "product" && s->get() != "list"))
@@ -130,10 +137,32 @@ SweepPlan parseSweepText(const std::string& text, const std::string& name, const
                 plan.groups.push_back(std::move(axes));
             }
         } else {
-            throw InputError(name, line, key, "unknown key of a sweep file (scene, combine, [set], [vary])");
+            throw InputError(name, line, key,
+                             "unknown key of a sweep file (scene, combine, repeats, [set], [vary])");
         }
     }
     if (plan.groups.empty()) throw InputError(name, 0, "vary", "a sweep needs at least one key in [vary]");
+    if (plan.repeats > 1) {
+        // Each depth N times, in place: the repeats of a point follow each other.
+        const std::vector<double> factors = repeatFactors(plan.repeats);
+        for (std::vector<SweepAxis>& axes : plan.groups) {
+            auto depth = std::find_if(axes.begin(), axes.end(),
+                                      [](const SweepAxis& a) { return a.key == "pick.depth_mm"; });
+            if (depth == axes.end())
+                throw InputError(
+                    name, axes.front().line, "repeats",
+                    "repeats needs \"pick.depth_mm\" in every [vary] group (the repeats are depths)");
+            std::vector<std::string> values;
+            for (const std::string& v : depth->values)
+                for (const double f : factors) {
+                    // In the scene file's precision (nine decimals of a millimetre), as it would be written.
+                    char rounded[64];
+                    std::snprintf(rounded, sizeof rounded, "%.9f", std::strtod(v.c_str(), nullptr) * f);
+                    values.push_back(numberText(std::strtod(rounded, nullptr)));
+                }
+            depth->values = std::move(values);
+        }
+    }
     double runs = 0;
     for (const std::vector<SweepAxis>& axes : plan.groups) {
         double n = plan.product ? 1.0 : double(axes.front().values.size());
@@ -156,6 +185,12 @@ SweepPlan parseSweepText(const std::string& text, const std::string& name, const
 SweepPlan readSweepFile(const std::string& path) {
     return parseSweepText(readInputFile(path, "sweep file"), path,
                           std::filesystem::path(path).parent_path().string());
+}
+
+std::vector<double> repeatFactors(int repeats) {
+    std::vector<double> f;
+    for (int k = 0; k < repeats; ++k) f.push_back(1.0 + 0.005 * (k - 0.5 * (repeats - 1)));
+    return f;
 }
 
 std::vector<SweepPoint> sweepPoints(const SweepPlan& plan) {

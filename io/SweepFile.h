@@ -14,6 +14,10 @@
 // Several `[[vary]]` tables instead of one `[vary]` are groups: the sweep is the runs of each
 // group in turn (a union of products, e.g. the distance only for the modes that use it).
 //
+// `repeats = N` (1 to 9) runs every point N times at depths 0.5 % apart around its own
+// (repeatFactors()): every group's `pick.depth_mm` values become N each, in place, so one cut's
+// chips are not taken for the answer. Each group must then sweep `pick.depth_mm`.
+//
 // Each key and value is checked against the scene's parameter table as it is read, so a bad entry
 // is an InputError naming the sweep file, the line and the key, before any run starts.
 
@@ -29,8 +33,14 @@ struct SweepAxis {
     int line = 0; ///< in the sweep file
 };
 
+/// The factors of N repeats of a depth: 1 + 0.005 (k - (N - 1) / 2), k = 0 .. N - 1, so the repeats
+/// sit 0.5 % apart around the depth. The one place the rule lives (the sweep's `repeats`,
+/// `jetpick converge --repeats`).
+std::vector<double> repeatFactors(int repeats);
+
 struct SweepPlan {
     std::string path;                           ///< the sweep file
+    int repeats = 1;                            ///< runs per point, at depths 0.5 % apart
     std::string baseScene;                      ///< path of the base scene (resolved against the file), or ""
     bool product = true;                        ///< false: "list"
     std::vector<std::string> fixed;             ///< key=value overrides every run takes first

@@ -165,10 +165,10 @@ with open(study, "rb") as f:
 with open(out, "rb") as f:
     b = tomllib.load(f)
 check(len(a["vary"]) == len(b["vary"]), "expand keeps the groups")
+# The repeats are jetpick sweep's (its `repeats` key, tested with the sweep): the groups stay as they are.
+check(b.get("repeats") == 3, f"expand --repeats 3 gives the sweep repeats = 3, not {b.get('repeats')}")
 for ga, gb in zip(a["vary"], b["vary"]):
-    want = [d * x for d in ga["pick.depth_mm"] for x in (0.995, 1.0, 1.005)]
-    check(all(abs(x - y) < 1e-9 for x, y in zip(gb["pick.depth_mm"], want)) and len(want) == len(gb["pick.depth_mm"]),
-          f"expand depths {gb['pick.depth_mm']}")
+    check(ga["pick.depth_mm"] == gb["pick.depth_mm"], f"expand keeps the depths {gb['pick.depth_mm']}")
     check({k: v for k, v in ga.items() if k != "pick.depth_mm"} == {k: v for k, v in gb.items() if k != "pick.depth_mm"},
           "expand keeps the other keys")
 

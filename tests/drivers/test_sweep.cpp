@@ -125,6 +125,27 @@ TEST_CASE("validation/distance_study.toml is the study's distance cases", "[swee
     }
 }
 
+TEST_CASE("repeats: every depth of a group N times, 0.5 % apart, in place", "[sweep]") {
+    const std::vector<double> f = repeatFactors(3);
+    REQUIRE(f.size() == 3);
+    CHECK(f[0] == 0.995);
+    CHECK(f[1] == 1.0);
+    CHECK(f[2] == 1.005);
+    CHECK(repeatFactors(1) == std::vector<double>{1.0});
+    const SweepPlan plan = parseSweepText("repeats = 3\n[vary]\n\"jet.mode\" = [\"JCP\", \"JRP\"]\n"
+                                          "\"pick.depth_mm\" = [5, 10]\n\"pick.travel_mm\" = [20]\n",
+                                          "r.toml", "");
+    CHECK(plan.repeats == 3);
+    const auto points = sweepPoints(plan);
+    REQUIRE(points.size() == 12);
+    // The repeats of a point follow each other, the depths in the scene file's nine decimals.
+    CHECK(points[0].values == std::vector<std::string>{"JCP", "4.975", "20"});
+    CHECK(points[1].values == std::vector<std::string>{"JCP", "5", "20"});
+    CHECK(points[2].values == std::vector<std::string>{"JCP", "5.025", "20"});
+    CHECK(points[5].values == std::vector<std::string>{"JCP", "10.05", "20"}); // not 10.049999999999999
+    CHECK(points[6].values == std::vector<std::string>{"JRP", "4.975", "20"});
+}
+
 TEST_CASE("a bad sweep file names the file, the line and the key", "[sweep]") {
     auto fails = [](const std::string& text, int line, const std::string& key) {
         try {
@@ -138,8 +159,10 @@ TEST_CASE("a bad sweep file names the file, the line and the key", "[sweep]") {
         FAIL("no error for:\n" << text);
     };
     fails("[vary]\n\"pick.depth_mm\" = [5]\n\"rock.colour\" = [1, 2]\n", 3, "rock.colour");
-    fails("[vary]\n\"pick.depth_mm\" = [5, -1]\n", 2, "pick.depth_mm"); // out of range
-    fails("[vary]\n\"jet.mode\" = [\"JXP\"]\n", 2, "jet.mode");         // not a mode
+    fails("repeats = 0\n[vary]\n\"pick.depth_mm\" = [5]\n", 1, "repeats");
+    fails("repeats = 2\n[vary]\n\"jet.mode\" = [\"JCP\"]\n", 3, "repeats"); // no depth to repeat
+    fails("[vary]\n\"pick.depth_mm\" = [5, -1]\n", 2, "pick.depth_mm");     // out of range
+    fails("[vary]\n\"jet.mode\" = [\"JXP\"]\n", 2, "jet.mode");             // not a mode
     fails("[vary]\n\"pick.depth_mm\" = { from = 5, to = 2, step = 1 }\n", 2, "pick.depth_mm");
     fails("[set]\n\"pick.travel_mm\" = \"long\"\n[vary]\n\"jet.mode\" = [\"JCP\"]\n", 2, "pick.travel_mm");
     fails("combine = \"list\"\n[vary]\n\"pick.depth_mm\" = [5, 10]\n\"jet.mode\" = [\"JFP\"]\n", 4,
