@@ -23,13 +23,14 @@ namespace jetpick {
 
 using Vec3 = std::array<double, 3>;
 
+/// No defaults: the scene's are the only ones (pickShapeFromScene(), convert/FromScene.h).
 struct PickShape {
-    double noseRadius = 1.0e-3;       ///< R, m
-    double coneHalfAngle = 40.0;      ///< alpha, degrees
-    double carbideDiameter = 18.0e-3; ///< m
-    double bodyHalfAngle = 25.0;      ///< beta, degrees
-    double bodyDiameter = 40.0e-3;    ///< m
-    double attackAngle = 45.0;        ///< gamma, degrees
+    double noseRadius = 0;      ///< R, m
+    double coneHalfAngle = 0;   ///< alpha, degrees
+    double carbideDiameter = 0; ///< m
+    double bodyHalfAngle = 0;   ///< beta, degrees
+    double bodyDiameter = 0;    ///< m
+    double attackAngle = 0;     ///< gamma, degrees
 };
 
 class PickGeometry {

@@ -16,14 +16,15 @@
 
 namespace jetpick {
 
+/// No defaults: a cut's comes from its scene (sim/Cut.cpp).
 struct BandSpec {
-    double voxelSize = 0;       ///< cell edge h, m
-    double depth = 10e-3;       ///< cutting depth d, m
-    double travel = 80e-3;      ///< length of the cut, m
-    double bandDepths = 3.0;    ///< margin around the cut, in cutting depths
-    double blockLength = 0.580; ///< m
-    double blockWidth = 0.400;  ///< m
-    double blockHeight = 0.200; ///< m
+    double voxelSize = 0;   ///< cell edge h, m
+    double depth = 0;       ///< cutting depth d, m
+    double travel = 0;      ///< length of the cut, m
+    double bandDepths = 0;  ///< margin around the cut, in cutting depths
+    double blockLength = 0; ///< m
+    double blockWidth = 0;  ///< m
+    double blockHeight = 0; ///< m
     /// A box (m, in the band's frame) the band must cover as well, clipped to the block: where a
     /// jet's water reaches the rock beside, ahead of or below the cut's margin. Unused unless
     /// coverHi > coverLo along every axis.

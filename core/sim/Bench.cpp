@@ -62,8 +62,7 @@ std::vector<BenchFigure> benchRock(const BenchOptions& opt) {
 }
 
 std::vector<BenchFigure> benchSph(const BenchOptions& opt) {
-    sph::FluidParams fp; // the default water
-    fp.eos = waterEosFromScene(WaterDesc{});
+    const sph::FluidParams fp = fluidParamsFromScene(WaterDesc{}); // the scene's water
     sph::WcsphFluid fluid(fp);
     const int n = opt.particlesPerEdge;
     const double dx = fp.spacing;

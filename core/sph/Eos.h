@@ -17,13 +17,14 @@
 
 namespace jetpick::sph {
 
+/// No defaults: the scene's are the only ones (waterEosFromScene(), convert/FromScene.h).
 struct WaterEos {
     enum class Kind { Gruneisen, Tait };
     Kind kind = Kind::Gruneisen;
-    double rho0 = 1000.0, c = 1647.0;                                 ///< kg/m^3, m/s
-    double s1 = 1.921, s2 = -0.096, s3 = 0.0, gamma0 = 0.35, a = 0.0; ///< -
-    double taitGamma = 7.0;                                           ///< -
-    double cavitation = -0.1e6;                                       ///< pressure floor, Pa
+    double rho0 = 0, c = 0;                           ///< kg/m^3, m/s
+    double s1 = 0, s2 = 0, s3 = 0, gamma0 = 0, a = 0; ///< -
+    double taitGamma = 0;                             ///< -
+    double cavitation = 0;                            ///< pressure floor, Pa
 
     /// Whether p depends on E, so that the particles must carry the energy equation.
     bool needsEnergy() const { return kind == Kind::Gruneisen && (gamma0 != 0.0 || a != 0.0); }

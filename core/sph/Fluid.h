@@ -109,14 +109,16 @@ struct WallParticles {
     }
 };
 
+/// The water's settings. No defaults but the quadratic viscosity's (no scene key): the scene's are the
+/// only ones (fluidParamsFromScene(), convert/FromScene.h).
 struct FluidParams {
-    double spacing = 0.2e-3;     ///< initial particle spacing dx, m (sets the mass rho0 dx^3)
-    double smoothingRatio = 1.2; ///< h / dx, -
+    double spacing = 0;        ///< initial particle spacing dx, m (sets the mass rho0 dx^3)
+    double smoothingRatio = 0; ///< h / dx, -
     KernelKind kernel = KernelKind::WendlandC2;
-    double alpha = 0.05; ///< artificial viscosity, linear term, -
-    double beta = 0.0;   ///< artificial viscosity, quadratic term, -
-    double delta = 0.1;  ///< delta-SPH diffusion coefficient, -
-    double cfl = 0.2;    ///< time step factor, -
+    double alpha = 0;  ///< artificial viscosity, linear term, -
+    double beta = 0.0; ///< artificial viscosity, quadratic term, -
+    double delta = 0;  ///< delta-SPH diffusion coefficient, -
+    double cfl = 0;    ///< time step factor, -
     /// Only the wall particles near the water take part (activeWalls()); off: all of them. The
     /// results are the same to round-off (the lanes the pairs fall into change), so this is a
     /// switch for tests.

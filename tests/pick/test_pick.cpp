@@ -1,4 +1,5 @@
 // The pick's analytic surface: hand-computed points, seams, the axis, and a brute-force oracle.
+#include "convert/FromScene.h"
 #include "pick/PickGeometry.h"
 
 #include <catch2/catch.hpp>
@@ -13,7 +14,8 @@ constexpr double mm = 1e-3;
 const double kAlpha = 40.0 * M_PI / 180.0, kBeta = 25.0 * M_PI / 180.0;
 
 PickGeometry defaultPick() {
-    return PickGeometry(PickShape{}); // R 1 mm, 40 deg, carbide 18 mm, body 25 deg / 40 mm, attack 45 deg
+    return PickGeometry(
+        pickShapeFromScene(PickDesc{})); // R 1 mm, 40 deg, carbide 18 mm, body 25 deg / 40 mm, attack 45 deg
 }
 
 double profile(const PickGeometry& g, double t, double rho) {
@@ -250,7 +252,7 @@ TEST_CASE("the pick's swept rear: where its sections stop widening the groove", 
         // No nose, one 40 degree cone long enough: a horizontal plane cuts it in an ellipse whose
         // ends lie on the generators at gamma + alpha and gamma - alpha; it is widest at its
         // centre, half-way between them, and the centre moves back with the height.
-        PickShape s;
+        PickShape s = pickShapeFromScene(PickDesc{});
         s.noseRadius = 0.0;
         s.carbideDiameter = 0.4;
         s.bodyDiameter = 0.4;

@@ -10,7 +10,11 @@ using namespace jetpick;
 
 namespace {
 BandSpec smallCut() {
+    const RockDesc block; // the experimental block
     BandSpec s;
+    s.blockLength = block.blockLength;
+    s.blockWidth = block.blockWidth;
+    s.blockHeight = block.blockHeight;
     s.voxelSize = 1e-3;
     s.depth = 5e-3;
     s.travel = 20e-3;

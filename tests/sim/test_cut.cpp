@@ -39,7 +39,7 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     RockDynamics dyn = test::studyDynamics();
     dyn.voxelSize = 1e-3;
     auto rock = buildRockModel(boxCells({0, -6, -8}, {12, 6, 0}), mat, dyn);
-    const PickGeometry geometry(PickShape{});
+    const PickGeometry geometry(pickShapeFromScene(PickDesc{}));
     const double k = contactStiffness(*rock, 1.0);
     rock->dt *= contactTimeStepFactor(*rock, k);
     PickContact contact(geometry, k, 0.2);
@@ -85,7 +85,7 @@ TEST_CASE("the contact adds its loads to those already on the rock's nodes", "[c
     const RockDesc rd;
     auto rock = buildRockModel(boxCells({0, -6, -8}, {12, 6, 0}), rockMaterialFromScene(rd, 1e-3),
                                rockDynamicsFromScene(rd));
-    const PickGeometry geometry(PickShape{});
+    const PickGeometry geometry(pickShapeFromScene(PickDesc{}));
     PickContact contact(geometry, contactStiffness(*rock, 1.0), 0.2);
     const Vec3 tip = {3e-3, 0.0, -1e-3}, velocity = {2.0, 0.0, 0.0};
     contact.refresh(*rock, tip, 0.0, 1e-3);

@@ -1,4 +1,5 @@
 // The water's equations of state against their Hugoniot and their isentropes.
+#include "convert/FromScene.h"
 #include "sph/CellList.h"
 #include "sph/Eos.h"
 #include "sph/Fluid.h"
@@ -21,7 +22,7 @@ using namespace jetpick::sph::oracle;
 
 TEST_CASE("Grueneisen EOS: the compressed branch reproduces its Hugoniot, branches meet at rest",
           "[sph][eos]") {
-    const WaterEos eos; // the study's constants
+    const WaterEos eos = waterEosFromScene(WaterDesc{}); // the study's constants
     for (double up : {1.0, 50.0, 223.4, 282.5, 346.0, 600.0}) {
         const double us = eos.shockSpeed(up);
         // The shock speed solves its fit.
@@ -46,9 +47,9 @@ TEST_CASE("Grueneisen EOS: the compressed branch reproduces its Hugoniot, branch
 }
 
 TEST_CASE("EOS sound speed is the slope of the isentrope", "[sph][eos]") {
-    WaterEos tait;
+    WaterEos tait = waterEosFromScene(WaterDesc{});
     tait.kind = WaterEos::Kind::Tait;
-    for (const WaterEos& eos : {WaterEos{}, tait})
+    for (const WaterEos& eos : {waterEosFromScene(WaterDesc{}), tait})
         for (double ratio : {1.001, 1.05, 1.2}) {
             // Along an isentrope de = p/rho^2 drho (E = rho0 e): integrate E over a small step both ways.
             const double rho = eos.rho0 * ratio, drho = 1e-4 * rho, e0 = 2e3;

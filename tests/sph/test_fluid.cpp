@@ -1,5 +1,6 @@
 // The SPH rates against a direct O(N^2) evaluation of the same equations, momentum, threads, the
 // packing and the thinning of over-packed water.
+#include "convert/FromScene.h"
 #include "sph/CellList.h"
 #include "sph/Eos.h"
 #include "sph/Fluid.h"
@@ -22,7 +23,7 @@ using namespace jetpick::sph::oracle;
 
 TEST_CASE("SPH rates equal a direct O(N^2) evaluation of the equations", "[sph][fluid]") {
     for (KernelKind kind : {KernelKind::WendlandC2, KernelKind::CubicSpline}) {
-        FluidParams fp;
+        FluidParams fp = fluidParamsFromScene(WaterDesc{});
         fp.kernel = kind;
         fp.spacing = 0.1e-3;
         fp.beta = 1.0;
@@ -36,7 +37,7 @@ TEST_CASE("SPH rates equal a direct O(N^2) evaluation of the equations", "[sph][
 }
 
 TEST_CASE("SPH conserves momentum to round-off and does not depend on the thread count", "[sph][fluid]") {
-    FluidParams fp;
+    FluidParams fp = fluidParamsFromScene(WaterDesc{});
     fp.spacing = 0.1e-3;
     const ParticleSet start = randomBlock(10, fp.spacing, 0.3, 20.0, 5);
     std::vector<ParticleSet> results;
@@ -72,7 +73,7 @@ TEST_CASE(
     "packing: the SPH sum of the neighbours' volumes, about one at any compression, doubled by duplicates",
     "[sph][fluid][packing]") {
     for (KernelKind kind : {KernelKind::WendlandC2, KernelKind::CubicSpline}) {
-        FluidParams fp;
+        FluidParams fp = fluidParamsFromScene(WaterDesc{});
         fp.kernel = kind;
         fp.spacing = 0.1e-3;
         const Kernel w(fp.kernel, fp.smoothingRatio * fp.spacing);
@@ -129,7 +130,7 @@ TEST_CASE(
 
 TEST_CASE("over-packed water is thinned by the greedy rule; resolved water is left alone",
           "[sph][fluid][packing]") {
-    FluidParams fp;
+    FluidParams fp = fluidParamsFromScene(WaterDesc{});
     fp.spacing = 0.1e-3;
     const double dx = fp.spacing, minDistance = 0.8 * dx, maxPacking = 2.0;
     // Resolved water: a jittered block at rest density. Nothing is over-packed, nothing goes.

@@ -1,4 +1,5 @@
 // The nozzle: the mass flow it emits and the buffer it holds.
+#include "convert/FromScene.h"
 #include "sph/CellList.h"
 #include "sph/Eos.h"
 #include "sph/Fluid.h"
@@ -20,7 +21,7 @@ using namespace jetpick::sph;
 using namespace jetpick::sph::oracle;
 
 TEST_CASE("the nozzle emits rho0 pi R^2 v and holds its buffer", "[sph][nozzle]") {
-    FluidParams fp;
+    FluidParams fp = fluidParamsFromScene(WaterDesc{});
     fp.spacing = 0.2e-3;
     WcsphFluid fluid(fp);
     NozzleDesc nd;

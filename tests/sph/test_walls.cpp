@@ -1,5 +1,6 @@
 // The water's walls: their pressure and force against a direct evaluation, momentum against the
 // walls' impulse, energy at a wall at rest, the solids behind the walls and their stops.
+#include "convert/FromScene.h"
 #include "sph/CellList.h"
 #include "sph/Eos.h"
 #include "sph/Fluid.h"
@@ -47,7 +48,7 @@ void addColumn(WcsphFluid& fluid, double r, double len, double gap, double v, do
 TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates equal a direct evaluation",
           "[sph][fluid][wall]") {
     for (KernelKind kind : {KernelKind::WendlandC2, KernelKind::CubicSpline}) {
-        FluidParams fp;
+        FluidParams fp = fluidParamsFromScene(WaterDesc{});
         fp.kernel = kind;
         fp.spacing = 0.1e-3;
         fp.wallCulling = false;
@@ -159,7 +160,7 @@ TEST_CASE("water by a wall: the wall's pressure, its force and the water's rates
 
 TEST_CASE("water on a wall: the wall's force is the water's momentum change, and no water passes",
           "[sph][wall]") {
-    FluidParams fp;
+    FluidParams fp = fluidParamsFromScene(WaterDesc{});
     fp.spacing = 0.1e-3;
     WcsphFluid fluid(fp);
     const double dx = fp.spacing, v = 346.0; // the 60 MPa jet
@@ -196,7 +197,7 @@ TEST_CASE("a wall at rest does no work on the water: its energy is kept to the t
     // work, 7 % of the kinetic energy would be lost at any step. The stops take little here, half
     // a percent, as the walls' pressure holds the water; the test below checks their heat.)
     auto energyError = [](double cfl, bool solid) {
-        FluidParams fp;
+        FluidParams fp = fluidParamsFromScene(WaterDesc{});
         fp.spacing = 0.1e-3;
         fp.cfl = cfl;
         WcsphFluid fluid(fp);
@@ -241,7 +242,7 @@ TEST_CASE("water driven into a solid stops at its face, slides along it, and the
           "[sph][wall]") {
     // Drops of spray sliding at 200 m/s just above a plate, pressed into it by a body force (1e10
     // m/s^2) that the wall's pressure cannot hold; with and without the solid behind the plate.
-    FluidParams fp;
+    FluidParams fp = fluidParamsFromScene(WaterDesc{});
     fp.spacing = 0.1e-3;
     const double dx = fp.spacing, v = 200.0, g = 1e10;
     struct Outcome {
@@ -307,7 +308,7 @@ TEST_CASE("a stop takes the normal motion into the solid as heat, not as interna
     // wall's normal velocity (zero) and slides on: the stops' heat is, to round-off, the kinetic
     // energy of the normal velocity after the step's kick, summed over the drops whose normal move
     // alone ends in the solid; their internal energy changes by the rate only.
-    FluidParams fp;
+    FluidParams fp = fluidParamsFromScene(WaterDesc{});
     fp.spacing = 0.1e-3;
     const double dx = fp.spacing, v = 200.0;
     WcsphFluid fluid(fp);
