@@ -21,13 +21,13 @@ RockConstants rockConstantsFromScene(const RockDesc& r) {
     return c;
 }
 
-RockMaterial rockMaterialFromScene(const RockDesc& r, double voxel, double cutDepth) {
-    RockMaterial m = makeRockMaterial(rockConstantsFromScene(r), voxel);
-    // In a cut, the strain holds at the reference edge; a cell of edge `voxel` erodes at the same
+RockMaterial rockMaterialFromScene(const RockDesc& r, double voxelSize, double cutDepth) {
+    RockMaterial m = makeRockMaterial(rockConstantsFromScene(r), voxelSize);
+    // In a cut, the strain holds at the reference edge; a cell of edge `voxelSize` erodes at the same
     // opening, so the criterion does not move with the resolution (as the crack band keeps G_f).
     const double reference = r.erosionReferenceDepths * cutDepth;
     m.erosionCrackStrain =
-        reference > 0.0 ? r.erosionCrackStrain * (reference / voxel) : r.erosionCrackStrain;
+        reference > 0.0 ? r.erosionCrackStrain * (reference / voxelSize) : r.erosionCrackStrain;
     return m;
 }
 

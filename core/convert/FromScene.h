@@ -13,11 +13,11 @@ namespace jetpick {
 /// The rock's constants in a scene (rock/Material.h), before the cell's edge enters.
 RockConstants rockConstantsFromScene(const RockDesc& rock);
 
-/// Material constants of the rock in a scene, for cell edge `voxel` (m). In a cut of depth `cutDepth`
+/// Material constants of the rock in a scene, for cell edge `voxelSize` (m). In a cut of depth `cutDepth`
 /// (m; 0 outside a cut) a cracked cell erodes at a crack opening fixed by the depth:
 /// rock.erosion_crack_strain at the reference edge rock.erosion_reference_depths * cutDepth, scaled to
 /// the same opening on this edge (the strain as it is when either is 0).
-RockMaterial rockMaterialFromScene(const RockDesc& rock, double voxel, double cutDepth = 0);
+RockMaterial rockMaterialFromScene(const RockDesc& rock, double voxelSize, double cutDepth = 0);
 
 /// Dynamics settings of the rock in a scene (cell edge, mass scaling, hourglass, bulk viscosity,
 /// safety).

@@ -2,16 +2,16 @@
 
 namespace jetpick {
 
-CutReport analyseCut(const CutSimulation& cut, double depth, double voxel) {
+CutReport analyseCut(const CutSimulation& cut, double depth, double voxelSize) {
     CutReport r;
     const auto& history = cut.history();
     const double from = steadyStart(history, cut.entryTravel(), depth);
     const double to = history.empty() ? 0.0 : history.back().travel;
-    r.force = forceStatistics(history, from, to, 0.5 * voxel);
+    r.force = forceStatistics(history, from, to, 0.5 * voxelSize);
     r.removed = cut.removedCells();
     // Travel t puts the tip at x = start + t: the groove under the steady part.
     const double startX = cut.tip()[0] - to;
-    r.groove = grooveProfile(r.removed, voxel, startX + from, startX + to);
+    r.groove = grooveProfile(r.removed, voxelSize, startX + from, startX + to);
     r.specificEnergy = r.groove.area > 0 ? r.force.cuttingMean / r.groove.area : 0.0;
     return r;
 }

@@ -18,6 +18,6 @@ struct CutReport {
     GrooveProfile groove;
     double specificEnergy = 0; ///< mean cutting force over the mean groove area, J/m^3
 };
-CutReport analyseCut(const CutSimulation& cut, double depth, double voxel);
+CutReport analyseCut(const CutSimulation& cut, double depth, double voxelSize);
 
 } // namespace jetpick
