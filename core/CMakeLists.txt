@@ -26,6 +26,9 @@ add_library(jetpick_core
   sim/SceneCheck.cpp
   sim/Specimen.cpp
   sim/Verification.cpp
+  sim/VerifyCut.cpp
+  sim/VerifyRock.cpp
+  sim/VerifyWater.cpp
   sph/CellList.cpp
   sph/Eos.cpp
   sph/Fluid.cpp
