@@ -10,23 +10,6 @@
 
 namespace jetpick {
 
-namespace verify {
-
-CheckResult check(const std::string& name, double measured, double expected, double tolerance,
-                  const std::string& unit, const std::string& detail) {
-    CheckResult r;
-    r.name = name;
-    r.measured = measured;
-    r.expected = expected;
-    r.tolerance = tolerance;
-    r.unit = unit;
-    r.passed = std::isfinite(measured) && std::abs(measured - expected) <= tolerance;
-    r.detail = detail;
-    return r;
-}
-
-} // namespace verify
-
 std::vector<VerificationCase> verificationCases() {
     std::vector<VerificationCase> cases = {
         {"ucs", "uniaxial compression of a voxel prism: peak = UCS +- 3 %"},

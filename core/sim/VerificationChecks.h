@@ -5,14 +5,25 @@
 
 #include "sim/Verification.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 namespace jetpick::verify {
 
 /// A check of `measured` against `expected` within `tolerance` (absolute, in `unit`).
-CheckResult check(const std::string& name, double measured, double expected, double tolerance,
-                  const std::string& unit, const std::string& detail);
+inline CheckResult check(const std::string& name, double measured, double expected, double tolerance,
+                         const std::string& unit, const std::string& detail) {
+    CheckResult r;
+    r.name = name;
+    r.measured = measured;
+    r.expected = expected;
+    r.tolerance = tolerance;
+    r.unit = unit;
+    r.passed = std::isfinite(measured) && std::abs(measured - expected) <= tolerance;
+    r.detail = detail;
+    return r;
+}
 
 // The rock (VerifyRock.cpp).
 std::vector<CheckResult> verifyUcs(const SceneDesc& scene);
