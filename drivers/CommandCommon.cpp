@@ -35,9 +35,7 @@ bool loadScene(const std::string& path, const std::vector<std::string>& override
         const SceneDesc base = path.empty() ? SceneDesc{} : readSceneFile(path);
         try {
             scene = resolveScene(base, overrides, fidelity);
-        } catch (const InputError&) {
-            throw;
-        } catch (const std::invalid_argument& e) {
+        } catch (const std::invalid_argument& e) { // an unknown preset (a bad override is an InputError)
             std::cerr << "jetpick: --fidelity: " << e.what() << "\n";
             return false;
         }

@@ -1,9 +1,8 @@
 #pragma once
-// What the run drivers share: exit codes, the run folder context and the JSON of common records.
+// What the run drivers share: exit codes, the run folder context, the resolved scene's text.
 
 #include "SceneFile.h"
 #include "SummaryFile.h"
-#include "rock/RockModel.h"
 #include "scene/SceneDesc.h"
 
 #include <chrono>

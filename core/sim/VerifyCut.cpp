@@ -1,22 +1,17 @@
 // The cut's checks: the pick alone against the Evans and Goktan & Gunes models, and the stiff and
 // extreme cases of docs/theory.md §9.
 #include "convert/FromScene.h"
-#include "rock/RockModel.h"
 #include "scene/Fidelity.h"
 #include "scene/SceneError.h"
 #include "sim/Cut.h"
 #include "sim/CutReport.h"
-#include "sim/JetPlate.h"
-#include "sim/Specimen.h"
 #include "sim/VerificationChecks.h"
-#include "sph/Eos.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
-#include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace jetpick::verify {
 namespace {

@@ -1,21 +1,14 @@
 // The rock's checks: uniaxial compression and tension of a specimen, the P wave, the patch test.
 #include "convert/FromScene.h"
 #include "rock/RockModel.h"
-#include "scene/Fidelity.h"
-#include "scene/SceneError.h"
-#include "sim/Cut.h"
-#include "sim/CutReport.h"
-#include "sim/JetPlate.h"
 #include "sim/Specimen.h"
 #include "sim/VerificationChecks.h"
-#include "sph/Eos.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <random>
-#include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace jetpick::verify {
 namespace {

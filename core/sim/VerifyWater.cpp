@@ -1,22 +1,16 @@
 // The water's checks: the equation of state, a jet on a plate, the water hammer, the momentum a jet
 // gives a free block.
 #include "convert/FromScene.h"
-#include "rock/RockModel.h"
-#include "scene/Fidelity.h"
-#include "scene/SceneError.h"
-#include "sim/Cut.h"
-#include "sim/CutReport.h"
 #include "sim/JetPlate.h"
-#include "sim/Specimen.h"
 #include "sim/VerificationChecks.h"
 #include "sph/Eos.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace jetpick::verify {
 /// The water's Grueneisen EOS: (1) the implementation against the LS-DYNA formula written out

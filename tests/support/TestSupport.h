@@ -39,10 +39,8 @@ inline RockDynamics studyDynamics(double voxel = 0.5e-3) {
 
 /// An nx x ny x nz block of the scene's rock on cells of edge h, its top at z = 0.
 inline std::unique_ptr<RockModel> rockBlock(int nx, int ny, int nz, double h) {
-    const RockDesc rd;
-    RockDynamics dyn = rockDynamicsFromScene(rd);
-    dyn.voxelSize = h;
-    return buildRockModel(boxCells({0, 0, -nz}, {nx, ny, 0}), rockMaterialFromScene(rd, h), dyn);
+    return buildRockModel(boxCells({0, 0, -nz}, {nx, ny, 0}), rockMaterialFromScene(RockDesc{}, h),
+                          studyDynamics(h));
 }
 
 /// Cells of the box [0, nx) x [0, ny) x [0, nz).
