@@ -109,7 +109,9 @@ if skip_default == "0":
               f"| energy balance error | {s['energy']['balance_error_rel']:.1e} |",
               "",
               "One run is one sample of the chip sequence; its spread and the error against `standard` are",
-              "`jetpick converge`'s (README, \"Error against run time\")."]
+              "`jetpick converge`'s (README, \"Error against run time\"). The dominant frequency of the force",
+              "follows the cell size, and the jet's effect the pick's speed-up (`validation/REPORT.md`):",
+              "neither is converged in those knobs."]
 open(out, "w").write("\n".join(lines) + "\n")
 print(f"benchmarks.sh: wrote {out}")
 EOF

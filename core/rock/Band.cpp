@@ -116,8 +116,10 @@ double springEnergy(const RockModel& r, const Dashpot& dp) {
 
 WindowSprings windowSprings(const RockModel& m) {
     WindowSprings s;
-    for (const Dashpot& dp : m.dashpots) s.byNode[ijkKey(m.topology.nodeIjk[dp.node])] = dp;
-    for (const Dashpot& dp : m.dashpots) s.stored += springEnergy(m, dp);
+    for (const Dashpot& dp : m.dashpots) {
+        s.byNode[ijkKey(m.topology.nodeIjk[dp.node])] = dp;
+        s.stored += springEnergy(m, dp);
+    }
     return s;
 }
 
