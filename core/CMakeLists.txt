@@ -1,5 +1,6 @@
 # Physics library: no main, no argv, no files, no printing.
 add_library(jetpick_core
+  analysis/Chips.cpp
   analysis/CutAnalysis.cpp
   analysis/Spectrum.cpp
   convert/FromScene.cpp
@@ -11,6 +12,7 @@ add_library(jetpick_core
   pick/Contact.cpp
   pick/PickGeometry.cpp
   rock/Band.cpp
+  rock/Fragments.cpp
   rock/RockBuild.cpp
   rock/RockEnergy.cpp
   rock/RockErosion.cpp

@@ -68,7 +68,9 @@ int runCommand(const RunOptions& opt) {
             const int rc = runCut(scene, ctx);
             if (rc == kOk && opt.plots && !drawPictures("plot_run.py", {out})) return kIo;
             if (rc == kOk && opt.plots && fs::exists(out + "/force.png"))
-                std::cout << "pictures: " << out << "/force.png, " << out << "/spectrum.png\n";
+                std::cout << "pictures: " << out << "/force.png, " << out << "/spectrum.png"
+                          << (fs::exists(out + "/chips.png") ? ", " + out + "/chips.png" : std::string())
+                          << "\n";
             return rc;
         }
         return runSpecimen(scene, ctx);

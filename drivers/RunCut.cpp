@@ -35,6 +35,17 @@ std::string forceCsv(const std::vector<ForceSample>& history, bool jet) {
     return s;
 }
 
+std::string chipsCsv(const std::vector<ChipRecord>& chips) {
+    std::string s = "travel_mm,volume_mm3,length_mm,width_mm,thickness_mm,mass_g,cells,intact,x_mm,y_mm,z_mm,"
+                    "energy_J\n";
+    for (const ChipRecord& c : chips)
+        s += fmt::format("{:.4f},{:.6g},{:.4f},{:.4f},{:.4f},{:.6g},{},{},{:.4f},{:.4f},{:.4f},{:.6g}\n",
+                         c.travel * 1e3, c.volume * 1e9, c.length * 1e3, c.width * 1e3, c.thickness * 1e3,
+                         c.mass * 1e3, c.cells, c.intact ? 1 : 0, c.centre[0] * 1e3, c.centre[1] * 1e3,
+                         c.centre[2] * 1e3, c.energy);
+    return s;
+}
+
 } // namespace
 
 int runCut(const SceneDesc& scene, RunContext& ctx) {
@@ -115,6 +126,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
 
     const auto t0 = std::chrono::steady_clock::now();
     writeTextAtomic(out + "/force.csv", forceCsv(cut.history(), cut.jet() != nullptr));
+    writeTextAtomic(out + "/chips.csv", chipsCsv(cut.chips()));
     {
         const GrooveProfile& groove = record.groove;
         std::ostringstream os;
@@ -138,13 +150,14 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
     writeSummary(out + "/summary.json", summary, ctx.version); // last: marks the run complete
     if (!ctx.quiet) {
         const ForceStatistics& fs = record.force;
-        std::cout << fmt::format(
-            "cut d = {} mm: Fc mean {:.0f} N, mean peak {:.0f} N ({} chips), Fn mean {:.0f} N; "
-            "groove {:.1f} mm2, specific energy {:.1f} MJ/m3; energy balance {:.1e}; "
-            "wall {:.1f} s\n",
-            scene.pick.depth * 1e3, fs.cuttingMean, fs.cuttingPeak, fs.chips, fs.normalMean,
-            record.groove.area * 1e6, record.specificEnergy * 1e-6, rock.energy.balanceErrorRel(),
-            summary.timing.wall);
+        std::cout << fmt::format("cut d = {} mm: Fc mean {:.0f} N, mean peak {:.0f} N, {} chips {:.1f} mm "
+                                 "apart, Fn mean {:.0f} N; "
+                                 "groove {:.1f} mm2, specific energy {:.1f} MJ/m3; energy balance {:.1e}; "
+                                 "wall {:.1f} s\n",
+                                 scene.pick.depth * 1e3, fs.cuttingMean, fs.cuttingPeak, record.chips.count,
+                                 record.chips.meanSpacing * 1e3, fs.normalMean, record.groove.area * 1e6,
+                                 record.specificEnergy * 1e-6, rock.energy.balanceErrorRel(),
+                                 summary.timing.wall);
     }
     return kOk;
 }

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
     runCmd->add_option("--out", run.out, "output folder (default runs/<timestamp>)");
     runCmd->add_option("--threads", run.threads, "OpenMP threads (0: all)");
     runCmd->add_flag("--quiet", run.quiet, "no progress output");
-    runCmd->add_flag("--plots", run.plots, "draw force.png and spectrum.png of a cut (needs matplotlib)");
+    runCmd->add_flag("--plots", run.plots,
+                     "draw force.png, spectrum.png and chips.png of a cut (needs matplotlib)");
     runCmd->add_option("--fidelity", run.fidelity,
                        "resolution preset from the depth: coarse, fast, standard or fine (under --set)");
 

@@ -69,7 +69,8 @@ json cutJson(const RunSummary& s, const CutRecord& c, const json& version) {
     const GrooveProfile& groove = c.groove;
     json spectrum = {{"dominant_freq_per_mm", nullptr}, {"dominant_freq_Hz", nullptr}};
     if (c.spectrum)
-        spectrum = spectrumJson(*c.spectrum, c.physicalSpeed, c.depth, fs.steadyFrom, fs.steadyTo);
+        spectrum =
+            spectrumJson(*c.spectrum, c.physicalSpeed, c.depth, fs.steadyFrom, fs.steadyTo, c.voxelSize);
     else
         spectrum["note"] = c.spectrumNote;
     json j = {{"status", s.status},
@@ -86,8 +87,10 @@ json cutJson(const RunSummary& s, const CutRecord& c, const json& version) {
                 {"cutting_max_N", fs.cuttingMax},
                 {"normal_mean_N", fs.normalMean},
                 {"lateral_mean_N", fs.lateralMean},
-                {"chips", fs.chips},
-                {"chip_spacing_mm", fs.chipSpacing * 1e3},
+                {"chips", c.chips.count},
+                {"chip_spacing_mm", c.chips.meanSpacing * 1e3},
+                {"load_drops", fs.loadDrops},
+                {"load_drop_spacing_mm", fs.loadDropSpacing * 1e3},
                 {"steady_from_mm", fs.steadyFrom * 1e3},
                 {"steady_to_mm", fs.steadyTo * 1e3}}},
               {"groove",
@@ -96,6 +99,16 @@ json cutJson(const RunSummary& s, const CutRecord& c, const json& version) {
                 {"depth_mm", groove.depth * 1e3},
                 {"volume_mm3", groove.volume * 1e9},
                 {"slices", groove.slices}}},
+              {"chips",
+               {{"count", c.chips.count},
+                {"events", c.chips.events},
+                {"fragments", c.chips.fragments},
+                {"mean_spacing_mm", c.chips.meanSpacing * 1e3},
+                {"mean_volume_mm3", c.chips.meanVolume * 1e9},
+                {"largest_volume_mm3", c.chips.largestVolume * 1e9},
+                {"volume_mm3", c.chips.volume * 1e9},
+                {"removed_share", c.chips.removedShare},
+                {"sieve_mm", c.chipSieve * 1e3}}},
               {"specific_energy_MJ_per_m3", c.specificEnergy * 1e-6},
               {"stress", stressJson(s.stress)},
               {"spectrum", spectrum},
@@ -164,6 +177,7 @@ json energyJson(const EnergyAccount& e) {
             {"dissipated_J", e.dissipated()},
             {"eroded_J", e.eroded},
             {"frozen_J", e.frozen},
+            {"chips_J", e.chips},
             {"boundary_springs_J", e.springs},
             {"balance_error_rel", e.balanceErrorRel()},
             {"plastic_and_crack_J", e.plasticCrack},
@@ -195,7 +209,7 @@ std::string spectrumCsv(const ForceSpectrum& s, double speed) {
     return out;
 }
 
-json spectrumJson(const ForceSpectrum& s, double speed, double depth, double from, double to) {
+json spectrumJson(const ForceSpectrum& s, double speed, double depth, double from, double to, double voxel) {
     json j = {{"dominant_freq_per_mm", s.dominant[0] * 1e-3},
               {"dominant_freq_Hz", s.dominant[0] * speed},
               {"dominant_freq_per_mm_Fn", s.dominant[1] * 1e-3},
@@ -207,6 +221,12 @@ json spectrumJson(const ForceSpectrum& s, double speed, double depth, double fro
         j["chip_band_per_mm"] = {1e-3 / (3.0 * depth), 1e-3 / depth};
         j["chip_band_power_N2"] = band;
         j["chip_band_power_fraction"] = s.variance[0] > 0 ? band / s.variance[0] : 0.0;
+    }
+    if (depth > 0 && voxel > 0) {
+        const PowerShares shares = powerShares(s, 0, voxel, depth);
+        j["dominant_wavelength_mm"] = s.dominant[0] > 0 ? 1e3 / s.dominant[0] : 0.0;
+        j["cell_scale_power_fraction"] = shares.cellScale;
+        j["long_wave_power_fraction"] = shares.longWave;
     }
     j["settings"] = {{"from_mm", from * 1e3},
                      {"to_mm", to * 1e3},

@@ -29,7 +29,10 @@ void writeSummary(const std::string& path, const RunSummary& summary, const json
 std::string spectrumCsv(const ForceSpectrum& s, double speed);
 
 /// The dominant frequencies, the power in the chip band [1 / (3 d), 1 / d] (cutting depth d, m;
-/// none when d is 0) and the settings, over the travel [from, to] (m).
-json spectrumJson(const ForceSpectrum& s, double speed, double depth, double from, double to);
+/// none when d is 0) and the settings, over the travel [from, to] (m). With the cell edge h (m,
+/// not 0): the shares of Fc's spectrum at wavelengths shorter than two cells and longer than d / 2
+/// (cellPowerFraction(), analysis/Spectrum.h).
+json spectrumJson(const ForceSpectrum& s, double speed, double depth, double from, double to,
+                  double voxel = 0.0);
 
 } // namespace jetpick

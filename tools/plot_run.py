@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Pictures of one cut run from its files alone: the force history and the force spectrum.
+"""Pictures of one cut run from its files alone: the force history with the chips' releases, the
+force spectrum and the chips' sizes.
 
-Usage: plot_run.py RUN_DIR   (writes RUN_DIR/force.png and RUN_DIR/spectrum.png)
+Usage: plot_run.py RUN_DIR   (writes RUN_DIR/force.png, RUN_DIR/spectrum.png and, when the cut
+released chips, RUN_DIR/chips.png)
 """
 import csv
 import json
@@ -44,6 +46,14 @@ def main():
     if f:
         ax.axvspan(f["steady_from_mm"], f["steady_to_mm"], color="0.9", zorder=0, label="steady part")
         ax.axhline(f["cutting_mean_N"], color="k", lw=1.0, ls="--", label=f"mean Fc {f['cutting_mean_N']:.0f} N")
+    chips_path = os.path.join(run, "chips.csv")
+    chips = columns(chips_path) if os.path.exists(chips_path) else {}
+    sieve = summary.get("chips", {}).get("sieve_mm")
+    if chips and sieve:
+        # A mark at each release of a chip (at least the sieve's cube), the fines not marked.
+        released = [t for t, v in zip(chips["travel_mm"], chips["volume_mm3"]) if v >= sieve ** 3]
+        for i, t in enumerate(released):
+            ax.axvline(t, color="tab:red", lw=0.5, alpha=0.6, label="chip released" if i == 0 else None)
     ax.set_xlabel("pick travel (mm)")
     ax.set_ylabel("force on the pick (N)")
     ax.set_title(title)
@@ -77,6 +87,26 @@ def main():
         ax.legend(fontsize=8)
         fig.tight_layout()
         fig.savefig(os.path.join(run, "spectrum.png"), dpi=130)
+        plt.close(fig)
+
+    if chips and chips.get("volume_mm3"):
+        volumes = sorted(chips["volume_mm3"])
+        fig, ax = plt.subplots(figsize=(8, 4.2))
+        lo, hi = max(min(volumes), 1e-3), max(volumes)
+        bins = [lo * (hi / lo) ** (i / 24) for i in range(25)] if hi > lo else 10
+        ax.hist(volumes, bins=bins, color="tab:blue", alpha=0.8, label=f"{len(volumes)} fragments")
+        ax.set_xscale("log")
+        if sieve:
+            ax.axvline(sieve ** 3, color="k", ls="--", lw=1.0,
+                       label=f"sieve ({sieve:.3g} mm)$^3$: chips right, fines left")
+        c = summary.get("chips", {})
+        ax.set_xlabel("fragment volume (mm³)")
+        ax.set_ylabel("count")
+        ax.set_title(f"Chips: {c.get('count', 0)} chips, {c.get('mean_spacing_mm', 0):.3g} mm apart; " + title,
+                     fontsize=9)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(run, "chips.png"), dpi=130)
         plt.close(fig)
 
 

@@ -73,16 +73,17 @@ ForceStatistics forceStatistics(const std::vector<ForceSample>& h, double from, 
         } else if (f < 0.5 * candidate) {
             if (candidate >= st.cuttingMean && candidate > 0) {
                 peakSum += candidate;
-                st.chipPeakTravel.push_back(candidateTravel);
-                ++st.chips;
+                st.loadDropTravel.push_back(candidateTravel);
+                ++st.loadDrops;
             }
             candidate = f;
             falling = true;
         }
     }
-    if (st.chips > 1)
-        st.chipSpacing = (st.chipPeakTravel.back() - st.chipPeakTravel.front()) / double(st.chips - 1);
-    st.cuttingPeak = st.chips ? peakSum / double(st.chips) : st.cuttingMax;
+    if (st.loadDrops > 1)
+        st.loadDropSpacing =
+            (st.loadDropTravel.back() - st.loadDropTravel.front()) / double(st.loadDrops - 1);
+    st.cuttingPeak = st.loadDrops ? peakSum / double(st.loadDrops) : st.cuttingMax;
     return st;
 }
 

@@ -8,11 +8,12 @@
 // the last half of the cut; it ends at the end of the cut. If that never happens, the steady part
 // is the second half.
 //
-// Chips: the cutting force is smoothed over `smoothing` of travel; a chip is a rise to a maximum
-// at or above the steady mean force followed by a fall below half of that maximum (the load drop
-// of a chip breaking off). Rises that fall back before reaching the mean are wiggles, not chips:
-// they would otherwise count the near-zero chatter after a big chip. The mean peak force is the
-// mean of the chips' maxima (the cutting maximum when no chip completed).
+// Load drops: the cutting force is smoothed over `smoothing` of travel; a load drop is a rise to a
+// maximum at or above the steady mean force followed by a fall below half of that maximum (what a
+// chip breaking off does to the force). Rises that fall back before reaching the mean are wiggles:
+// they would otherwise count the near-zero chatter after a big drop. The mean peak force is the
+// mean of the drops' maxima (the cutting maximum when no drop completed). The chips themselves
+// are counted where they leave the rock (analysis/Chips.h), not here.
 //
 // Units: SI in, SI out.
 
@@ -27,9 +28,9 @@ struct ForceStatistics {
     double steadyFrom = 0, steadyTo = 0; ///< travel, m
     double cuttingMean = 0, cuttingStd = 0, cuttingPeak = 0, cuttingMax = 0;
     double normalMean = 0, lateralMean = 0;
-    size_t chips = 0;
-    double chipSpacing = 0;             ///< mean travel between successive chip maxima, m (0: < 2 chips)
-    std::vector<double> chipPeakTravel; ///< travel of each chip's maximum, m
+    size_t loadDrops = 0;
+    double loadDropSpacing = 0;         ///< mean travel between successive drops' maxima, m (0: < 2)
+    std::vector<double> loadDropTravel; ///< travel of each drop's maximum, m
 };
 
 /// Start of the steady part of a force history (see above), m of travel.

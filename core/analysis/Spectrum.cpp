@@ -121,4 +121,16 @@ ForceSpectrum welchSpectrum(const std::vector<double>& travel,
     return s;
 }
 
+PowerShares powerShares(const ForceSpectrum& s, size_t c, double voxel, double depth) {
+    PowerShares p;
+    if (s.frequency.empty()) return p;
+    const double top = s.frequency.back();
+    const double total = s.bandPower(c, 0.0, top);
+    if (!(total > 0)) return p;
+    const double fCell = 1.0 / (2.0 * voxel), fLong = 2.0 / depth;
+    p.cellScale = fCell < top ? s.bandPower(c, fCell, top) / total : 0.0;
+    p.longWave = s.bandPower(c, 0.0, std::min(fLong, top)) / total;
+    return p;
+}
+
 } // namespace jetpick

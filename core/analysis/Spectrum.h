@@ -35,6 +35,14 @@ struct ForceSpectrum {
     double bandPower(size_t c, double f0, double f1) const;
 };
 
+/// Who owns a force's fluctuation: the shares of the PSD's integral of component c at wavelengths
+/// shorter than two cells (f > 1 / (2 h): the grid's) and longer than half the cutting depth
+/// (f < 2 / d: the chips'), -.
+struct PowerShares {
+    double cellScale = 0, longWave = 0;
+};
+PowerShares powerShares(const ForceSpectrum& s, size_t c, double voxel, double depth);
+
 /// The Welch PSD of three force components (fc, fn, fs, N) sampled at increasing travel (m), over
 /// [from, to]. Throws std::invalid_argument when the range holds fewer than 16 samples or the
 /// settings do not fit.

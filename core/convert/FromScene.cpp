@@ -18,6 +18,7 @@ RockConstants rockConstantsFromScene(const RockDesc& r) {
     c.softeningPlasticStrain = r.softeningPlasticStrain;
     c.erosionDamage = r.erosionDamage;
     c.erosionPlasticStrain = r.erosionPlasticStrain;
+    c.crackedCohesion = r.crackedCohesion;
     return c;
 }
 

@@ -59,6 +59,12 @@ struct RockMaterial {
     double invCrackStrainFull = 0;   ///< 1 / crackStrainFull
     double erosionDamage = 0;        ///< -
     double erosionPlasticStrain = 0; ///< -
+    /// The crack plane's Coulomb law (docs/theory.md §2.3): cohesion c0 of the intact plane (the
+    /// Mohr-Coulomb cohesion of the UCS and the friction angle), Pa; friction coefficient tan(phi),
+    /// -; and 1 - (the share of its cohesion a fully open crack keeps), -.
+    double crackCohesion0 = 0;
+    double crackFriction = 0;
+    double crackCohesionLoss = 0;
     /// Crack strain a cracked cell must also reach to erode (0: erosionDamage alone), -. A cell past
     /// full damage carries no tension but still bears compression: this keeps it in place until
     /// its crack has opened this far (MAT_ADD_EROSION's principal-strain criterion in spirit).
@@ -92,6 +98,8 @@ struct RockConstants {
     double softeningPlasticStrain = 0; ///< equivalent plastic strain at the residual cohesion, -
     double erosionDamage = 0;          ///< -
     double erosionPlasticStrain = 0;   ///< -
+    /// Share of its plane's cohesion a fully open crack keeps, in [0, 1] (crackSlipLimit()).
+    double crackedCohesion = 0;
 };
 
 /// Builds the model constants. `cellEdge` (m) sets the crack band.
@@ -116,6 +124,10 @@ inline RockMaterial makeRockMaterial(const RockConstants& c, double cellEdge) {
     m.invCrackStrainFull = 1.0 / m.crackStrainFull;
     m.erosionDamage = c.erosionDamage;
     m.erosionPlasticStrain = c.erosionPlasticStrain;
+    const double phi = c.frictionAngle * M_PI / 180.0;
+    m.crackCohesion0 = c.ucs * (1.0 - std::sin(phi)) / (2.0 * std::cos(phi));
+    m.crackFriction = std::tan(phi);
+    m.crackCohesionLoss = 1.0 - c.crackedCohesion;
     return m;
 }
 
@@ -297,8 +309,9 @@ inline bool largestPrincipal(const Sym6& s, double& top, double& mid, double& lo
 /// Rankine tension cutoff with linear crack-band softening on principal axes, once the cheap check
 /// has found a principal stress above `limit`: the eigen-decomposition and the active set of
 /// principal directions. Updates `s` and `crack`; returns true when the stress was returned.
-inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double limit, Sym6& s,
-                                double& crack) {
+/// `opened`, when given, receives the direction of the largest opening.
+inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double limit, Sym6& s, double& crack,
+                                Eigen::Vector3d* opened = nullptr) {
     Eigen::Vector3d sig;
     Eigen::Matrix3d vec;
     principal(s, sig, vec);
@@ -359,7 +372,15 @@ inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double l
         sNew(i) = sig(i);
         for (int j = 0; j < 3; ++j) sNew(i) -= (i == j ? c11 : lam) * d(j);
     }
-    crack += d.sum();
+    // Past full damage the crack is open, whatever the last increment added.
+    crack = target == 0.0 && slope == 0.0 && hSoft != 0.0 ? std::max(crack + d.sum(), m.crackStrainFull)
+                                                          : crack + d.sum();
+    if (opened) {
+        int top = 0;
+        for (int i = 1; i < 3; ++i)
+            if (d(i) > d(top)) top = i;
+        *opened = vec.col(top);
+    }
     const Eigen::Matrix3d a = vec * sNew.asDiagonal() * vec.transpose();
     s.xx = a(0, 0);
     s.yy = a(1, 1);
@@ -371,10 +392,11 @@ inline bool returnRankineOnAxes(const RockMaterial& m, double strength, double l
 }
 
 /// The general case of returnRankine (any number of open planes), the cheap check first.
-inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s, double& crack) {
+inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s, double& crack,
+                                 Eigen::Vector3d* opened = nullptr) {
     const double limit = tensileLimit(m, crack, strength);
     if (principalsAtMost(s, cutoffTolerated(m, limit, strength))) return false;
-    return returnRankineOnAxes(m, strength, limit, s, crack);
+    return returnRankineOnAxes(m, strength, limit, s, crack, opened);
 }
 
 /// Rankine tension cutoff with linear crack-band softening. Updates `s` and `crack`; returns true
@@ -383,18 +405,19 @@ inline bool returnRankineGeneral(const RockMaterial& m, double strength, Sym6& s
 /// d (C n n) with n the plane's normal, d = (sigma_top - limit) / (lambda + 2G + h), that is
 /// s - lambda d I - 2G d n n^T, and the crack opens by d. Anything else goes to
 /// returnRankineGeneral, which gives the same answer for this case (a test checks it).
-inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, double& crack) {
+inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, double& crack,
+                          Eigen::Vector3d* opened = nullptr) {
     const double limit = tensileLimit(m, crack, strength);
     if (principalsAtMost(s, cutoffTolerated(m, limit, strength))) return false;
     double top, mid, low;
     Eigen::Vector3d n;
     if (!largestPrincipal(s, top, mid, low, n) || mid > limit)
-        return returnRankineOnAxes(m, strength, limit, s, crack);
+        return returnRankineOnAxes(m, strength, limit, s, crack, opened);
     if (top <= cutoffTolerated(m, limit, strength)) return false;
     const double lam = m.lambda, c11 = m.pWaveModulus, g2 = c11 - lam;
     double target = limit;
     double slope = crack < m.crackStrainFull ? -strength * m.tensileStrength / m.crackStrainFull : 0.0;
-    if (!(c11 + slope > 0.0)) return returnRankineOnAxes(m, strength, limit, s, crack);
+    if (!(c11 + slope > 0.0)) return returnRankineOnAxes(m, strength, limit, s, crack, opened);
     double d = (top - target) / (c11 + slope);
     if (slope != 0.0 && crack + d > m.crackStrainFull) {
         // Softening would pass full damage: the crack is open, it carries no tension.
@@ -404,7 +427,7 @@ inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, doubl
     }
     // The other two planes stay shut (low <= mid).
     if (mid - lam * d > (target + slope * d) * (1.0 + 1.0e-12) + 1.0e-9)
-        return returnRankineOnAxes(m, strength, limit, s, crack);
+        return returnRankineOnAxes(m, strength, limit, s, crack, opened);
     const double iso = lam * d, dev = g2 * d;
     s.xx -= iso + dev * n(0) * n(0);
     s.yy -= iso + dev * n(1) * n(1);
@@ -412,7 +435,10 @@ inline bool returnRankine(const RockMaterial& m, double strength, Sym6& s, doubl
     s.xy -= dev * n(0) * n(1);
     s.yz -= dev * n(1) * n(2);
     s.xz -= dev * n(0) * n(2);
-    crack += d;
+    // Past full damage the crack is open, whatever the last increment added.
+    const bool passedFull = target == 0.0 && crack < m.crackStrainFull && limit > 0.0;
+    crack = passedFull ? std::max(crack + d, m.crackStrainFull) : crack + d;
+    if (opened) *opened = n;
     return true;
 }
 
@@ -438,19 +464,114 @@ template <class T>
     return lanes::MaskOf<T>(insideCone & belowCutoff);
 }
 
+/// True when `s` lies inside the cone (to the returns' tolerance).
+inline bool insideCone(const RockMaterial& m, double strength, const Sym6& s, double epsP) {
+    return m.beta * trace(s) + sqrtJ2(s) - dpKappa(m, epsP, strength) <= 1.0e-12 * m.kappa0;
+}
+
+/// True when every principal stress of `s` lies below the cutoff (to the returns' tolerance).
+inline bool belowCutoff(const RockMaterial& m, double strength, double crack, const Sym6& s) {
+    return principalsAtMost(s, cutoffTolerated(m, tensileLimit(m, crack, strength), strength));
+}
+
+/// The shear traction a crack of normal n can carry under the normal traction sigma_n (tension
+/// positive): c (1 - (1 - r) D_t) + tan(phi) max(-sigma_n, 0), with c the plane's cohesion c0
+/// softened with the cell's plastic strain as the cone's is, r the share an open crack keeps
+/// (rock.cracked_cohesion). Across a fully open crack at r = 0 only friction under compression is
+/// left (docs/theory.md §2.3).
+inline double crackSlipLimit(const RockMaterial& m, double strength, double epsP, double crack,
+                             double sigmaN) {
+    const double damageT = std::min(crack * m.invCrackStrainFull, 1.0);
+    const double cohesion =
+        m.crackCohesion0 * (dpKappa(m, epsP, strength) / m.kappa0) * (1.0 - m.crackCohesionLoss * damageT);
+    return cohesion + m.crackFriction * std::max(-sigmaN, 0.0);
+}
+
+/// Slip on the crack plane of unit normal `n`: when the plane's shear traction tau exceeds
+/// crackSlipLimit(), the stress loses (tau - limit) (n m^T + m n^T), m the direction of the shear
+/// traction: the traction's shear falls to the limit, its normal part and the other planes' normal
+/// stresses along n and m do not change. The slip gamma = (tau - limit) / G adds gamma / sqrt(3) to
+/// the equivalent plastic strain (as a pure shear does). Returns true when it slipped.
+inline bool returnCrackSlip(const RockMaterial& m, double strength, double crack, const float n[3], Sym6& s,
+                            double& epsP) {
+    const double nx = n[0], ny = n[1], nz = n[2];
+    const double tx = s.xx * nx + s.xy * ny + s.xz * nz;
+    const double ty = s.xy * nx + s.yy * ny + s.yz * nz;
+    const double tz = s.xz * nx + s.yz * ny + s.zz * nz;
+    const double sigmaN = tx * nx + ty * ny + tz * nz;
+    const double ux = tx - sigmaN * nx, uy = ty - sigmaN * ny, uz = tz - sigmaN * nz;
+    const double tau = std::sqrt(ux * ux + uy * uy + uz * uz);
+    const double limit = crackSlipLimit(m, strength, epsP, crack, sigmaN);
+    if (!(tau > limit * (1.0 + 1.0e-12) + 1.0e-12 * m.kappa0)) return false;
+    const double excess = tau - limit, mx = ux / tau, my = uy / tau, mz = uz / tau;
+    s.xx -= excess * 2.0 * nx * mx;
+    s.yy -= excess * 2.0 * ny * my;
+    s.zz -= excess * 2.0 * nz * mz;
+    s.xy -= excess * (nx * my + mx * ny);
+    s.yz -= excess * (ny * mz + my * nz);
+    s.xz -= excess * (nx * mz + mx * nz);
+    epsP += excess / (m.shear * std::sqrt(3.0));
+    return true;
+}
+
 /// One stress update: elastic trial from the strain increment `de`, then the plastic returns.
-/// `strength` scales kappa and sigma_t of this cell (1 for the nominal rock). Returns false when the
-/// step was certainly elastic.
+/// `strength` scales kappa and sigma_t of this cell (1 for the nominal rock). `normal` is the cell's
+/// crack normal: set here when the cell first cracks (the direction of the first opening), and from
+/// then on the plane of the crack's Coulomb law (returnCrackSlip()). Returns false when the step
+/// was certainly elastic (a cracked cell always goes through the returns: its plane may slip).
+///
+/// The returns (docs/decisions/dp-rankine-returns.md): when the cone's or the cutoff's return alone
+/// leaves the stress inside the other, that return is the answer (the cone's first); otherwise the
+/// two alternate until the cutoff's leaves the stress alone. Then a cracked cell's plane slips if
+/// it must, and the passes repeat while the slip leaves the stress outside the other two.
 inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de, Sym6& s, double& epsP,
-                         double& crack) {
-    if (elasticTrialHolds(m, strength, de, s, epsP, crack)) return false;
-    // Alternate the two returns until the Rankine return leaves the stress alone; a Rankine
-    // return can push the stress back outside the cone when the other principals are compressive.
-    for (int pass = 0; pass < 4; ++pass) {
-        returnDruckerPrager(m, strength, s, epsP);
-        if (!returnRankine(m, strength, s, crack)) break;
+                         double& crack, float normal[3]) {
+    const bool elastic = elasticTrialHolds(m, strength, de, s, epsP, crack);
+    const bool hasPlane = crack > 0.0 && (normal[0] != 0.0f || normal[1] != 0.0f || normal[2] != 0.0f);
+    if (elastic && !hasPlane) return false;
+    const double crackBefore = crack;
+    Eigen::Vector3d opened = Eigen::Vector3d::Zero();
+    const auto cutoff = [&](Sym6& t, double& c) { return returnRankine(m, strength, t, c, &opened); };
+    for (int round = 0; round < 4; ++round) {
+        bool done = false;
+        if (!insideCone(m, strength, s, epsP) && !belowCutoff(m, strength, crack, s)) {
+            // Both surfaces left: one return alone may be the answer.
+            Sym6 t = s;
+            double e = epsP, c = crack;
+            returnDruckerPrager(m, strength, t, e);
+            if (belowCutoff(m, strength, c, t)) {
+                s = t, epsP = e;
+                done = true;
+            } else {
+                t = s, e = epsP, c = crack;
+                cutoff(t, c);
+                if (insideCone(m, strength, t, e)) {
+                    s = t, crack = c;
+                    done = true;
+                }
+            }
+        }
+        // Alternate until the cutoff's return leaves the stress alone; a cutoff return can push the
+        // stress back outside the cone when the other principals are compressive.
+        for (int pass = 0; pass < 4 && !done; ++pass) {
+            returnDruckerPrager(m, strength, s, epsP);
+            done = !cutoff(s, crack);
+        }
+        if (crackBefore == 0.0 && crack > 0.0 && !hasPlane && opened.squaredNorm() > 0.0)
+            for (int i = 0; i < 3; ++i) normal[i] = float(opened(i));
+        if (crack == 0.0 || (normal[0] == 0.0f && normal[1] == 0.0f && normal[2] == 0.0f)) break;
+        if (!returnCrackSlip(m, strength, crack, normal, s, epsP)) break;
+        if (insideCone(m, strength, s, epsP) && belowCutoff(m, strength, crack, s)) break;
     }
     return true;
+}
+
+/// updateStress() for a point without a recorded crack plane (the plane of a first crack is found
+/// and used within the call, then forgotten).
+inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de, Sym6& s, double& epsP,
+                         double& crack) {
+    float normal[3] = {0.0f, 0.0f, 0.0f};
+    return updateStress(m, strength, de, s, epsP, crack, normal);
 }
 
 /// Tensile damage of a cell, in [0, 1].

@@ -139,6 +139,7 @@ std::unique_ptr<RockModel> buildRockModel(const std::vector<Ijk>& cells, const R
     for (PaddedArray<float>& q : m->hourglass) q.assign(nc, slot++);
     m->bulkStress.assign(nc, slot++);
     m->strength.assign(nc, slot++, 1.0f);
+    for (PaddedArray<float>& n : m->crackNormal) n.assign(nc, slot++);
     m->status.assign(nc, slot++, static_cast<uint8_t>(CellStatus::Active));
     for (size_t e = m->numCells; e < nc; ++e) m->status[e] = static_cast<uint8_t>(CellStatus::Eroded);
 
@@ -203,6 +204,7 @@ std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vec
         for (int i = 0; i < 12; ++i) m->hourglass[i][e] = old.hourglass[i][o];
         m->bulkStress[e] = old.bulkStress[o];
         m->strength[e] = old.strength[o];
+        for (int i = 0; i < 3; ++i) m->crackNormal[i][e] = old.crackNormal[i][o];
         storedNew += cellStored(*m, e, hourglassNew);
     }
     for (size_t n = 0; n < old.numNodes; ++n)
@@ -249,6 +251,7 @@ std::unique_ptr<RockModel> rebuildRockModel(const RockModel& old, const std::vec
     m->step = old.step;
     m->erodedCells = old.erodedCells;
     m->erodedByCrack = old.erodedByCrack;
+    m->chippedCells = old.chippedCells;
     m->removedNodes = old.removedNodes;
     m->plasticReturns = old.plasticReturns;
     m->loadWork = old.loadWork;

@@ -14,7 +14,7 @@ namespace jetpick {
 using namespace rockdetail;
 
 double EnergyAccount::balanceErrorRel() const {
-    const double right = internal + kinetic + dissipated() + eroded + frozen + springs;
+    const double right = internal + kinetic + dissipated() + eroded + frozen + chips + springs;
     const double scale = std::max({std::abs(externalWork), std::abs(right), 1e-300});
     return std::abs(externalWork - right) / scale;
 }
@@ -101,6 +101,7 @@ size_t rockMemoryBytes(const RockModel& m) {
     bytes += m.plasticStrain.bytes() + m.crackStrain.bytes() + m.bulkStress.bytes() + m.strength.bytes() +
              m.status.bytes();
     for (const PaddedArray<float>& q : m.hourglass) bytes += q.bytes();
+    for (const PaddedArray<float>& n : m.crackNormal) bytes += n.bytes();
     bytes += m.topology.cellIjk.capacity() * sizeof(Ijk) + m.topology.nodeIjk.capacity() * sizeof(Ijk);
     bytes += (m.topology.cellNodes.capacity() + m.topology.nodeCells.capacity() + m.cellBlockRuns.capacity() +
               m.nodeBlockSegments.capacity()) *

@@ -88,13 +88,17 @@ struct EnergyAccount {
     double boundary = 0;     ///< absorbed by the dashpots
     double eroded = 0;       ///< elastic + kinetic energy removed with eroded cells
     double frozen = 0;       ///< elastic + kinetic energy of cells that left a moving window
+    double chips = 0;        ///< elastic + kinetic energy of the fragments released as chips
     double springs = 0;      ///< stored in the boundary springs, now
     double dissipated() const { return plasticCrack + viscous + boundary; }
-    /// |W_ext - (internal + kinetic + dissipated + eroded + frozen + springs)| over the larger side.
+    /// |W_ext - (internal + kinetic + dissipated + eroded + frozen + chips + springs)| over the larger
+    /// side.
     double balanceErrorRel() const;
 };
 
-enum class CellStatus : uint8_t { Active = 0, Eroded = 1 };
+/// A cell's state. 2 marks a cell the cell phase has found past erosion (only inside rockStep()).
+/// Chipped: left with a fragment (rock/Fragments.h).
+enum class CellStatus : uint8_t { Active = 0, Eroded = 1, Chipped = 3 };
 
 struct RockModel {
     RockMaterial material;
@@ -123,6 +127,7 @@ struct RockModel {
     PaddedArray<float> hourglass[12];                 ///< k q_ik at [4 i + k][e] (rate form, rock/Hex.h), N
     PaddedArray<float> bulkStress;                    ///< bulk viscous stress, Pa
     PaddedArray<float> strength;                      ///< strength factor of the cell, -
+    PaddedArray<float> crackNormal[3];                ///< unit normal of the cell's crack (0: none yet)
     PaddedArray<uint8_t> status;                      ///< CellStatus
 
     std::vector<VelocityBoundary> velocityBoundaries;
@@ -135,6 +140,7 @@ struct RockModel {
     size_t step = 0;
     size_t erodedCells = 0;
     size_t erodedByCrack = 0; ///< of erodedCells: those whose tensile damage reached the threshold
+    size_t chippedCells = 0;  ///< cells released with fragments (rock/Fragments.h)
     size_t removedNodes = 0;
     size_t plasticReturns = 0; ///< cell updates that went through a plastic or tension return
 

@@ -424,6 +424,7 @@ struct CellView {
     float* hg[12];
     float* bulk;
     const float* strength;
+    float* normal[3];
     const uint8_t* status;
 };
 
@@ -515,8 +516,12 @@ static_assert(kChunk % lanes::kWidth == 0 && kChunk <= 64, "a chunk's flags fit 
     const Sym6T<T> old{load<T>(c.sxx + e), load<T>(c.syy + e), load<T>(c.szz + e),
                        load<T>(c.sxy + e), load<T>(c.syz + e), load<T>(c.sxz + e)};
     Sym6T<T> s = old;
-    const Mask elastic = elasticTrialHolds(*c.mat, lanes::toDouble(lanes::loadFloat<T>(c.strength + e)), de,
-                                           s, load<T>(c.epsP + e), load<T>(c.crack + e));
+    const T crack = load<T>(c.crack + e);
+    // A cracked cell goes through pass 2 whatever its trial: its crack's plane may slip.
+    const Mask elastic =
+        lanes::andNot(elasticTrialHolds(*c.mat, lanes::toDouble(lanes::loadFloat<T>(c.strength + e)), de, s,
+                                        load<T>(c.epsP + e), crack),
+                      Mask(crack > zero));
     const Mask keep = live & elastic;
     // This step's stress work, not yet seen by the node forces: elastic energy at step n is that
     // after this update minus this work.
@@ -564,6 +569,7 @@ void cellPhase(RockModel& m) {
     for (int i = 0; i < 12; ++i) c.hg[i] = m.hourglass[i].data();
     c.bulk = m.bulkStress.data();
     c.strength = m.strength.data();
+    for (int i = 0; i < 3; ++i) c.normal[i] = m.crackNormal[i].data();
     c.status = m.status.data();
     const RockMaterial& mat = m.material;
     uint8_t* status = m.status.data();
@@ -599,8 +605,10 @@ void cellPhase(RockModel& m) {
                     const Sym6 d{de[0][t], de[1][t], de[2][t], de[3][t], de[4][t], de[5][t]};
                     const Sym6 old{c.sxx[e], c.syy[e], c.szz[e], c.sxy[e], c.syz[e], c.sxz[e]};
                     Sym6 s = old;
+                    float normal[3] = {c.normal[0][e], c.normal[1][e], c.normal[2][e]};
                     const bool plastic =
-                        updateStress(mat, double(c.strength[e]), d, s, c.epsP[e], c.crack[e]);
+                        updateStress(mat, double(c.strength[e]), d, s, c.epsP[e], c.crack[e], normal);
+                    for (int i = 0; i < 3; ++i) c.normal[i][e] = normal[i];
                     c.sxx[e] = s.xx;
                     c.syy[e] = s.yy;
                     c.szz[e] = s.zz;

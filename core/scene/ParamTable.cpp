@@ -71,6 +71,9 @@ std::vector<ParamSpec> buildTable() {
              "cohesion left after softening, as a fraction of the initial kappa"),
         real("rock.softening_plastic_strain", "-", 1.0, 0.0, 10.0, excl, M(rock.softeningPlasticStrain),
              "equivalent plastic strain at which the cohesion reaches its residual"),
+        real("rock.cracked_cohesion", "-", 1.0, 0.0, 1.0, incl, M(rock.crackedCohesion),
+             "share of the cohesion a fully open crack keeps; the cohesion falls with the tensile damage "
+             "as kappa (1 - (1 - share) D_t), so across an open crack only friction is left at 0"),
         real("rock.erosion_damage", "-", 1.0, 0.0, 1.0, excl, M(rock.erosionDamage),
              "a cell whose tensile damage reaches this is eroded"),
         real("rock.erosion_plastic_strain", "-", 1.0, 0.0, 100.0, excl, M(rock.erosionPlasticStrain),

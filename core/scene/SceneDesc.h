@@ -26,6 +26,9 @@ struct RockDesc {
     double softeningPlasticStrain = 0.01; ///< equivalent plastic strain at residual cohesion, -
     double erosionDamage = 0.99;          ///< erode when tensile damage reaches this, -
     double erosionPlasticStrain = 0.2;    ///< erode when equivalent plastic strain reaches this, -
+    /// Share of the Drucker-Prager cohesion a fully open crack keeps (0: only friction is left across
+    /// it), -. The cohesion falls with the tensile damage: kappa (1 - (1 - share) D_t).
+    double crackedCohesion = 0.0;
     /// A cracked cell erodes only once its crack strain also reaches this (0: at erosionDamage alone), -.
     /// Calibrated on the pick-alone cut with the springs at 8 d (docs/decisions/band-springs-8d.md).
     double erosionCrackStrain = 0.07;

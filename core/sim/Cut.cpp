@@ -1,6 +1,7 @@
 #include "sim/Cut.h"
 
 #include "convert/FromScene.h"
+#include "rock/Fragments.h"
 #include "scene/SceneError.h"
 
 #include <algorithm>
@@ -175,6 +176,35 @@ void CutSimulation::refreshContact() {
     mStepsSinceRefresh = 0;
 }
 
+void CutSimulation::releaseChips() {
+    RockModel& m = *mRock;
+    const double h = m.dynamics.voxelSize;
+    for (const Fragment& f : findFragments(m)) {
+        ChipRecord c;
+        c.travel = mTravel;
+        c.intact = f.intact;
+        Ijk lo = m.topology.cellIjk[f.cells.front()], hi = lo;
+        for (uint32_t e : f.cells) {
+            const Ijk& p = m.topology.cellIjk[e];
+            lo = {std::min(lo.i, p.i), std::min(lo.j, p.j), std::min(lo.k, p.k)};
+            hi = {std::max(hi.i, p.i), std::max(hi.j, p.j), std::max(hi.k, p.k)};
+            c.centre[0] += (p.i + 0.5) * h;
+            c.centre[1] += (p.j + 0.5) * h;
+            c.centre[2] += (p.k + 0.5) * h;
+        }
+        const Release r = releaseFragment(m, f);
+        c.cells = r.cells;
+        for (double& x : c.centre) x /= double(f.cells.size());
+        c.volume = double(r.cells) * h * h * h;
+        c.length = (hi.i - lo.i + 1) * h;
+        c.width = (hi.j - lo.j + 1) * h;
+        c.thickness = (hi.k - lo.k + 1) * h;
+        c.mass = c.volume * m.material.density;
+        c.energy = r.stored + r.kinetic;
+        mChips.push_back(c);
+    }
+}
+
 void CutSimulation::step() {
     using Clock = std::chrono::steady_clock;
     const auto since = [](Clock::time_point& t) {
@@ -187,7 +217,10 @@ void CutSimulation::step() {
     const double d = mScene.pick.depth;
     if (mTravel - (mWindowTipX - mStartX) >= mScene.pick.windowStep * d) buildWindow(false);
     mSeconds.rock += since(t);
-    if (mStepsSinceRefresh >= mRefreshEvery) refreshContact();
+    if (mStepsSinceRefresh >= mRefreshEvery) {
+        releaseChips();
+        refreshContact();
+    }
 
     RockModel& m = *mRock;
     const Vec3 velocity = {mSpeed, 0.0, 0.0};

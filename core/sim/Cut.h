@@ -15,11 +15,16 @@
 // Forces, sampled every step: Fc the cutting force (the rock's resistance along x, positive), Fn the
 // normal force (the rock pushing the pick up, positive), Fs the lateral force (along y).
 //
+// Chips: every quarter cell of travel (with the contact's refresh) the fragments open cracks and
+// removed cells have cut off from the anchored rock leave as chips (rock/Fragments.h), each
+// recorded (chips()).
+//
 // With a jet (jet.mode other than "none") the water of coupling/JetCut.h runs in every step and
 // its load joins the pick's; jet.mode = "none" builds no water at all.
 //
 // The caller owns the loop: while (!cut.done()) cut.step();
 
+#include "analysis/Chips.h"
 #include "analysis/ForceSample.h"
 #include "coupling/JetCut.h"
 #include "pick/Contact.h"
@@ -53,6 +58,8 @@ class CutSimulation {
     RockModel& rock() { return *mRock; }
     const PickGeometry& pick() const { return mGeometry; }
     const std::vector<ForceSample>& history() const { return mHistory; }
+    /// Every fragment released so far, in the order of release.
+    const std::vector<ChipRecord>& chips() const { return mChips; }
 
     /// Tip position now, m.
     Vec3 tip() const;
@@ -95,6 +102,7 @@ class CutSimulation {
   private:
     void buildWindow(bool first);
     void refreshContact();
+    void releaseChips();
 
     SceneDesc mScene;
     PickGeometry mGeometry;
@@ -116,6 +124,7 @@ class CutSimulation {
     ModuleSeconds mSeconds;
     std::vector<Ijk> mFrozenRemoved; ///< eroded cells that left the window
     std::vector<ForceSample> mHistory;
+    std::vector<ChipRecord> mChips;
 };
 
 } // namespace jetpick

@@ -3,6 +3,7 @@
 // the removed cells, the mean groove under the steady part and the specific energy
 // (analysis/CutAnalysis.h holds the pure functions; this reads them off a CutSimulation).
 
+#include "analysis/Chips.h"
 #include "analysis/CutAnalysis.h"
 #include "sim/Cut.h"
 
@@ -17,6 +18,9 @@ struct CutReport {
     std::vector<Ijk> removed;
     GrooveProfile groove;
     double specificEnergy = 0; ///< mean cutting force over the mean groove area, J/m^3
+    /// The chips released over the steady part (sieve kChipSieveDepths d, events kChipEventDepths d
+    /// apart); their share of the removed volume over the whole cut.
+    ChipStatistics chips;
 };
 CutReport analyseCut(const CutSimulation& cut, double depth, double voxelSize);
 

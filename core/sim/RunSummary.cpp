@@ -100,6 +100,8 @@ RunSummary summarizeCut(const SceneDesc& scene, const CutSimulation& cut, const 
     c.force = report.force;
     c.groove = report.groove;
     c.specificEnergy = report.specificEnergy;
+    c.chips = report.chips;
+    c.chipSieve = kChipSieveDepths * c.depth;
     c.physicalSpeed = scene.pick.speed;
     // The spectrum of the steady part (a cut too short for one has none).
     {

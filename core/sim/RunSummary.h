@@ -4,6 +4,7 @@
 // output's seconds; io/SummaryFile.h writes it, in the file's units, for every scene type. One
 // owner: a new figure of a run is a member here and a line of the writer.
 
+#include "analysis/Chips.h"
 #include "analysis/CutAnalysis.h"
 #include "analysis/Spectrum.h"
 #include "coupling/JetCut.h"
@@ -64,6 +65,8 @@ struct CutRecord {
     ForceStatistics force;
     GrooveProfile groove;      ///< its y and z are written to groove_profile.csv, not to the summary
     double specificEnergy = 0; ///< J/m^3
+    ChipStatistics chips;      ///< over the steady part (sim/CutReport.h)
+    double chipSieve = 0;      ///< m
     /// The Welch spectrum of the steady part, or none with the reason (a cut too short for one).
     std::optional<ForceSpectrum> spectrum;
     std::string spectrumNote;

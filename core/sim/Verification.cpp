@@ -25,7 +25,10 @@ std::vector<VerificationCase> verificationCases() {
         {"momentum",
          "a 40 MPa water column on a free rock block: momentum lost by the water = gained by the rock"},
         {"pick-evans", "pick alone at d = 5..20 mm: mean peak force in the Evans / Goktan & Gunes band, "
-                       "depth exponent 1..2.2, specific energy 3..25 MJ/m^3 (about half an hour)"}};
+                       "depth exponent 1..2.2, specific energy 3..25 MJ/m^3 (about half an hour)"},
+        {"chips", "pick alone at d = 5, 10, 20 mm (fast, 8 d of travel): chip spacing from the releases "
+                  "0.5..3 d and growing 2.5x from 5 to 20 mm; at 10 mm under 25 % of Fc's power below two "
+                  "cells, over 50 % beyond d/2, mean/peak 0.3..0.55 (about three minutes)"}};
     for (const auto& c : verify::stabilityCaseList())
         cases.push_back({c.name, c.description + ": completes or is refused"});
     return cases;
@@ -60,6 +63,8 @@ std::vector<CheckResult> runVerification(const std::string& name, const SceneDes
         out = verifyWaterHammer(scene);
     else if (name == "pick-evans")
         out = verifyPickEvans(scene);
+    else if (name == "chips")
+        out = verifyChips(scene);
     else if (!verifyStability(scene, name, out))
         throw std::invalid_argument("unknown verification case '" + name + "'");
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();

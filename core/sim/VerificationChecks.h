@@ -39,6 +39,7 @@ std::vector<CheckResult> verifyWaterHammer(const SceneDesc& scene);
 
 // The cut (VerifyCut.cpp): the pick alone against the models, and the stiff and extreme cases.
 std::vector<CheckResult> verifyPickEvans(const SceneDesc& scene);
+std::vector<CheckResult> verifyChips(const SceneDesc& scene);
 /// The stiff and extreme cases, pick ones first, each with what it changes.
 std::vector<VerificationCase> stabilityCaseList();
 /// Runs the stiff or extreme case `name`; false (nothing run) when there is none of that name.

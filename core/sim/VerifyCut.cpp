@@ -5,6 +5,7 @@
 #include "scene/SceneError.h"
 #include "sim/Cut.h"
 #include "sim/CutReport.h"
+#include "sim/RunSummary.h"
 #include "sim/VerificationChecks.h"
 
 #include <algorithm>
@@ -233,6 +234,68 @@ std::vector<CheckResult> verifyPickEvans(const SceneDesc& base) {
     out.push_back(check("pick-evans.depth_exponent", num / den, 1.6, 0.6, "-",
                         "slope of log(mean peak force) against log(depth), 1..2.2"));
     out.insert(out.end(), energies.begin(), energies.end());
+    return out;
+}
+
+/// A check that passes inside [lo, hi].
+CheckResult within(const std::string& name, double measured, double lo, double hi, const std::string& unit,
+                   const std::string& detail) {
+    return check(name, measured, 0.5 * (lo + hi), 0.5 * (hi - lo), unit, detail);
+}
+
+std::vector<CheckResult> verifyChips(const SceneDesc& base) {
+    std::vector<CheckResult> out;
+    const double depths[3] = {5e-3, 10e-3, 20e-3};
+    double spacing[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i) {
+        SceneDesc s = base;
+        s.type = "cut";
+        s.jet.mode = "none";
+        s.pick.depth = depths[i];
+        applyFidelity(s, "fast");
+        s.pick.travel = 8.0 * depths[i];
+        const std::string tag = std::to_string(int(std::lround(depths[i] * 1e3))) + "mm";
+        CutSimulation cut(s);
+        while (!cut.done()) cut.step();
+        updateEnergy(cut.rock());
+        const CutReport report = analyseCut(cut, s.pick.depth, s.rock.voxelSize);
+        const RunSummary summary = summarizeCut(s, cut, report);
+        const ChipStatistics& chips = report.chips;
+        spacing[i] = chips.meanSpacing;
+        out.push_back(within("chips.spacing_" + tag, chips.meanSpacing / depths[i], 0.5, 3.0, "d",
+                             "mean travel between chip releases (" + std::to_string(chips.events) +
+                                 " events of fragments of at least (d/4)^3) over the depth"));
+        if (depths[i] != 10e-3) continue;
+        const ForceStatistics& f = report.force;
+        out.push_back(within("chips.mean_over_peak_10mm",
+                             f.cuttingPeak > 0 ? f.cuttingMean / f.cuttingPeak : 0.0, 0.3, 0.55, "-",
+                             "mean Fc over the mean of its peaks"));
+        if (summary.cut->spectrum) {
+            const PowerShares p = powerShares(*summary.cut->spectrum, 0, s.rock.voxelSize, s.pick.depth);
+            out.push_back(within("chips.cell_scale_power_10mm", p.cellScale, 0.0, 0.25, "-",
+                                 "share of Fc's power at wavelengths below two cells"));
+            out.push_back(within("chips.long_wave_power_10mm", p.longWave, 0.5, 1.0, "-",
+                                 "share of Fc's power at wavelengths beyond d/2"));
+        }
+        // Between successive chip events the force falls below a fifth of the mean peak.
+        const std::vector<ForceSample>& h = cut.history();
+        size_t low = 0, gaps = 0;
+        for (size_t e = 0; e + 1 < chips.eventTravel.size(); ++e) {
+            double least = 1e300;
+            for (const ForceSample& x : h)
+                if (x.travel >= chips.eventTravel[e] && x.travel <= chips.eventTravel[e + 1])
+                    least = std::min(least, x.fc);
+            ++gaps;
+            if (least < 0.2 * f.cuttingPeak) ++low;
+        }
+        out.push_back(
+            within("chips.low_between_10mm", gaps ? double(low) / double(gaps) : 0.0, 0.5, 1.0, "-",
+                   "share of the gaps between chip events where Fc falls below 20 % of the mean peak"));
+        out.push_back(within("chips.energy_balance_10mm", cut.rock().energy.balanceErrorRel(), 0.0, 0.02, "-",
+                             "energy balance with the chips' book"));
+    }
+    out.push_back(within("chips.spacing_growth", spacing[0] > 0 ? spacing[2] / spacing[0] : 0.0, 2.5, 16.0,
+                         "-", "chip spacing at d = 20 mm over that at 5 mm"));
     return out;
 }
 

@@ -1,5 +1,6 @@
 // Groove geometry, its mesh and files, and the force statistics of a cut.
 #include "GrooveMesh.h"
+#include "analysis/Chips.h"
 #include "analysis/CutAnalysis.h"
 #include "support/TestSupport.h"
 
@@ -93,8 +94,8 @@ TEST_CASE("force statistics of a sawtooth: mean, spread, chips and their peaks",
     CHECK(s.cuttingStd == Approx(std::sqrt(meanSquare - 75.0 * 75.0)).epsilon(2e-3));
     // Teeth 2..8 complete a chip inside the range (peaks 100, 200, ..., 100); tooth 9 has not
     // dropped by its end, and the range opens on the fall of tooth 1, which is a valley.
-    CHECK(s.chips == 7);
-    CHECK(s.chipSpacing == Approx(4e-3).epsilon(1e-3));
+    CHECK(s.loadDrops == 7);
+    CHECK(s.loadDropSpacing == Approx(4e-3).epsilon(1e-3));
     // The smoothing (a trailing mean over 0.1 mm) lowers each ramp's top by slope x 0.05 mm.
     CHECK(s.cuttingPeak == Approx((4 * 100.0 + 3 * 200.0) / 7 * (1.0 - 0.05 / 4)).epsilon(1e-3));
     CHECK(s.cuttingMax == Approx(200.0).epsilon(1e-3));
@@ -119,7 +120,34 @@ TEST_CASE("chatter after a chip is not a chip", "[groove][force]") {
         h.push_back({x, x, fc, 0.0, 0.0});
     }
     const ForceStatistics s = forceStatistics(h, 8e-3, 40e-3 - step, 0.01e-3);
-    CHECK(s.chips == 8);
-    CHECK(s.chipSpacing == Approx(4e-3).epsilon(1e-3));
+    CHECK(s.loadDrops == 8);
+    CHECK(s.loadDropSpacing == Approx(4e-3).epsilon(1e-3));
     CHECK(s.cuttingPeak == Approx(300.0).epsilon(2e-3));
+}
+
+TEST_CASE("chip statistics: the sieve, events merged, spacing from the releases, the removed share",
+          "[chips]") {
+    const auto chip = [](double travel, double volume) {
+        ChipRecord c;
+        c.travel = travel;
+        c.volume = volume;
+        return c;
+    };
+    // Chips of 10 at 20, 40, 60 (two pieces 0.5 apart at 40: one event), fines of 1 everywhere, a chip
+    // outside the range.
+    const std::vector<ChipRecord> chips = {chip(5, 10),   chip(20, 10), chip(21, 1),  chip(40, 10),
+                                           chip(40.5, 6), chip(50, 1),  chip(60, 10), chip(90, 10)};
+    const ChipStatistics s = chipStatistics(chips, 10, 80, 5, 1.0, 100);
+    CHECK(s.fragments == 6);
+    CHECK(s.count == 4);
+    CHECK(s.events == 3);
+    CHECK(s.eventTravel == std::vector<double>{20, 40, 60});
+    CHECK(s.meanSpacing == Approx(20.0));
+    CHECK(s.meanVolume == Approx(36.0 / 4.0));
+    CHECK(s.largestVolume == 10.0);
+    CHECK(s.volume == Approx(38.0));
+    CHECK(s.chipVolume == Approx(36.0));
+    CHECK(s.removedShare == Approx(0.38));
+    // One event has no spacing.
+    CHECK(chipStatistics(chips, 10, 30, 5, 1.0, 0).meanSpacing == 0.0);
 }

@@ -63,6 +63,29 @@ TEST_CASE("Welch PSD: Parseval, a pure sine's peak and amplitude", "[spectrum]")
     CHECK_THROWS_AS(welchSpectrum(x, {&a, &b, &c}, 0.0, 10 * dx), std::invalid_argument);
 }
 
+TEST_CASE("power shares: a cell-scale sawtooth and a chip-scale wave in known proportions", "[spectrum]") {
+    // Two sines of amplitudes A1 at wavelength 1 mm (below two cells of 1.25 mm) and A2 at 20 mm
+    // (beyond d/2 = 5 mm): their shares are A^2 / (A1^2 + A2^2), whatever the noise-free rest.
+    const double h = 1.25e-3, d = 10e-3, dx = 20e-6;
+    const size_t n = 16384;
+    std::vector<double> x(n), a(n), z(n, 0.0);
+    const double a1 = 3.0, a2 = 4.0;
+    for (size_t i = 0; i < n; ++i) {
+        x[i] = double(i) * dx;
+        a[i] = 1000.0 + a1 * std::sin(2.0 * M_PI * x[i] / 1e-3) + a2 * std::sin(2.0 * M_PI * x[i] / 20e-3);
+    }
+    WelchSettings ws;
+    ws.segment = 8192;
+    const ForceSpectrum s = welchSpectrum(x, {&a, &z, &z}, x.front(), x.back(), ws);
+    const PowerShares p = powerShares(s, 0, h, d);
+    CHECK(p.cellScale == Approx(9.0 / 25.0).epsilon(0.03));
+    CHECK(p.longWave == Approx(16.0 / 25.0).epsilon(0.03));
+    // A flat signal has no shares.
+    const PowerShares none = powerShares(welchSpectrum(x, {&z, &z, &z}, x.front(), x.back(), ws), 0, h, d);
+    CHECK(none.cellScale == 0.0);
+    CHECK(none.longWave == 0.0);
+}
+
 TEST_CASE("jetpick spectrum matches scipy.signal.welch with the same settings", "[spectrum][cli]") {
     const fs::path dir = jetpick::test::tempDir("spectrum");
     {

@@ -87,13 +87,21 @@ TEST_CASE("a cut's summary: the contract's keys, the units, the spectrum's note,
     c.distance = 5e-3;
     c.fidelity = "fast";
     c.force.cuttingMean = 1500.0;
-    c.force.chips = 7;
-    c.force.chipSpacing = 4e-3;
+    c.force.loadDrops = 7;
+    c.force.loadDropSpacing = 4e-3;
     c.force.steadyFrom = 12e-3;
     c.force.steadyTo = 80e-3;
     c.groove.area = 200e-6;
     c.groove.volume = 1.2e-5;
     c.specificEnergy = 7.5e6;
+    c.chips.count = 5;
+    c.chips.events = 4;
+    c.chips.fragments = 9;
+    c.chips.meanSpacing = 15e-3;
+    c.chips.meanVolume = 20e-9;
+    c.chips.largestVolume = 40e-9;
+    c.chips.removedShare = 0.25;
+    c.chipSieve = 2.5e-3;
     c.spectrumNote = "spectrum: 3 samples in the range, at least 16 needed";
     c.voxelSize = 1.25e-3;
     c.erosionCrackStrain = 0.07;
@@ -101,15 +109,26 @@ TEST_CASE("a cut's summary: the contract's keys, the units, the spectrum's note,
     s.cut = c;
     json j = summaryJson(s, kVersion);
     CHECK(keys(j) == std::vector<std::string>{"status", "scene_type", "mode", "pressure_MPa", "depth_mm",
-                                              "distance_mm", "fidelity", "force", "groove",
+                                              "distance_mm", "fidelity", "force", "groove", "chips",
                                               "specific_energy_MJ_per_m3", "stress", "spectrum", "pick",
                                               "energy", "rock", "timing", "modules", "version"});
     CHECK(j["pressure_MPa"].get<double>() == Approx(40.0));
     CHECK(j["depth_mm"].get<double>() == Approx(10.0));
     CHECK(j["distance_mm"].get<double>() == Approx(5.0));
     CHECK(j["fidelity"] == "fast");
-    CHECK(j["force"]["chips"] == 7);
-    CHECK(j["force"]["chip_spacing_mm"].get<double>() == Approx(4.0));
+    // The force's chips are the released ones (the chips' block), its load drops the force's own.
+    CHECK(j["force"]["chips"] == 5);
+    CHECK(j["force"]["chip_spacing_mm"].get<double>() == Approx(15.0));
+    CHECK(j["force"]["load_drops"] == 7);
+    CHECK(j["force"]["load_drop_spacing_mm"].get<double>() == Approx(4.0));
+    CHECK(j["chips"]["count"] == 5);
+    CHECK(j["chips"]["events"] == 4);
+    CHECK(j["chips"]["fragments"] == 9);
+    CHECK(j["chips"]["mean_spacing_mm"].get<double>() == Approx(15.0));
+    CHECK(j["chips"]["mean_volume_mm3"].get<double>() == Approx(20.0));
+    CHECK(j["chips"]["largest_volume_mm3"].get<double>() == Approx(40.0));
+    CHECK(j["chips"]["removed_share"].get<double>() == Approx(0.25));
+    CHECK(j["chips"]["sieve_mm"].get<double>() == Approx(2.5));
     CHECK(j["force"]["steady_from_mm"].get<double>() == Approx(12.0));
     CHECK(j["groove"]["area_mm2"].get<double>() == Approx(200.0));
     CHECK(j["groove"]["volume_mm3"].get<double>() == Approx(1.2e4));

@@ -317,3 +317,69 @@ TEST_CASE("cohesion softens with plastic strain down to the residual", "[materia
     CHECK(epsP > m.softeningStrain);
     CHECK(damage(m, epsP, crack) == Approx(1.0 - m.kappaResidual / m.kappa0));
 }
+
+TEST_CASE("an open crack loses its cohesion: only friction is left across it", "[material][crack]") {
+    const RockMaterial m = studyRock();
+    const double ef = m.crackStrainFull, mu = m.crackFriction, c0 = m.crackCohesion0;
+    // The plane's cohesion is Mohr-Coulomb's of the UCS: c0 = UCS (1 - sin phi) / (2 cos phi).
+    const double phi = 35.0 * M_PI / 180.0;
+    CHECK(c0 == Approx(37.48e6 * (1 - std::sin(phi)) / (2 * std::cos(phi))));
+    CHECK(mu == Approx(std::tan(phi)));
+    // c (1 - (1 - r) D_t) + tan(phi) max(-sigma_n, 0), r = 0 by default, and the share r when set.
+    CHECK(crackSlipLimit(m, 1.0, 0.0, 0.5 * ef, 0.0) == Approx(0.5 * c0));
+    CHECK(crackSlipLimit(m, 1.0, 0.0, ef, 0.0) == Approx(0.0).margin(1e-9 * c0));
+    CHECK(crackSlipLimit(m, 1.0, 0.0, 3.0 * ef, -4e6) == Approx(mu * 4e6));
+    CHECK(crackSlipLimit(m, 1.0, 0.0, 3.0 * ef, 4e6) == Approx(0.0).margin(1e-9 * c0));
+    CHECK(crackSlipLimit(m, 0.8, 10 * m.softeningStrain, 0.25 * ef, 0.0) ==
+          Approx(0.8 * c0 * (m.kappaResidual / m.kappa0) * 0.75));
+    const RockMaterial kept = test::studyRockWith([](RockConstants& c) { c.crackedCohesion = 0.1; }, 0.5e-3);
+    CHECK(crackSlipLimit(kept, 1.0, 0.0, kept.crackStrainFull, 0.0) == Approx(0.1 * kept.crackCohesion0));
+
+    // A fully open horizontal crack (normal z) under a pressure p and a shear traction tau along x
+    // (no principal tension: tau < p): the plane slips until tau = tan(phi) p, its normal traction
+    // unchanged; the intact cone would have held it.
+    for (const double p : {5e6, 8e6}) {
+        const double tau = 0.9 * p;
+        Sym6 s{-p, -p, -p, 0, 0, tau}; // xz: the traction on the z plane along x
+        double epsP = 0, crack = 2.0 * ef;
+        float normal[3] = {0.0f, 0.0f, 1.0f};
+        REQUIRE(insideCone(m, 1.0, s, epsP));
+        REQUIRE(updateStress(m, 1.0, Sym6{}, s, epsP, crack, normal));
+        CHECK(s.xz == Approx(mu * p).margin(1e-6 * c0));
+        CHECK(s.zz == Approx(-p));
+        CHECK(s.xx == Approx(-p));
+        CHECK(s.xy == 0.0);
+        CHECK(epsP == Approx((tau - mu * p) / (m.shear * std::sqrt(3.0))));
+        CHECK(normal[2] == 1.0f);
+    }
+    // The same shear across an intact plane (no crack) stays.
+    Sym6 s{-5e6, -5e6, -5e6, 0, 0, 4.5e6};
+    double epsP = 0, crack = 0;
+    float normal[3] = {0.0f, 0.0f, 0.0f};
+    CHECK_FALSE(updateStress(m, 1.0, Sym6{}, s, epsP, crack, normal));
+    CHECK(s.xz == 4.5e6);
+    // A shear on the planes across the crack's (xy: tractions on the x and y planes) does not slip it.
+    Sym6 t{-5e6, -5e6, -5e6, 4.5e6, 0, 0};
+    crack = 2.0 * ef;
+    float up[3] = {0.0f, 0.0f, 1.0f};
+    updateStress(m, 1.0, Sym6{}, t, epsP, crack, up);
+    CHECK(t.xy == 4.5e6);
+}
+
+TEST_CASE("a first crack records its plane: the direction of its opening", "[material][crack]") {
+    const RockMaterial m = studyRock();
+    // Uniaxial strain along a direction d in the x-y plane: the crack opens normal to d.
+    const double a = 0.4;
+    const double dx = std::cos(a), dy = std::sin(a);
+    Sym6 s;
+    double epsP = 0, crack = 0;
+    float normal[3] = {0.0f, 0.0f, 0.0f};
+    for (int i = 0; i < 2000 && crack == 0.0; ++i) {
+        const double e = 2e-6;
+        Sym6 inc{e * dx * dx, e * dy * dy, 0, e * dx * dy, 0, 0};
+        updateStress(m, 1.0, inc, s, epsP, crack, normal);
+    }
+    REQUIRE(crack > 0.0);
+    CHECK(std::abs(normal[0] * dx + normal[1] * dy) == Approx(1.0).epsilon(1e-5));
+    CHECK(normal[2] == Approx(0.0).margin(1e-5));
+}

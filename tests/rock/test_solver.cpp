@@ -16,15 +16,17 @@ using jetpick::test::studyRock;
 
 namespace {
 
-/// A block driven hard enough that cells go plastic, crack and erode.
+/// A block driven hard enough that cells go plastic, crack and erode (about 750 of its 5760 cells in
+/// 400 steps: the booking of an eroded cell's kinetic energy at its half-step velocity costs about
+/// 4e-7 of the work per erosion, so a block that cracks apart whole would test that instead).
 std::unique_ptr<RockModel> violentBlock() {
     RockDynamics d = test::studyDynamics();
     auto m = buildRockModel(box(20, 18, 16), studyRock(), d);
     std::mt19937 rng(11);
     for (size_t n = 0; n < m->numNodes; ++n) {
-        m->vx[n] = (double(rng() % 2001) - 1000.0) * 8e-3;
-        m->vy[n] = (double(rng() % 2001) - 1000.0) * 8e-3;
-        m->vz[n] = (double(rng() % 2001) - 1000.0) * 8e-3;
+        m->vx[n] = (double(rng() % 2001) - 1000.0) * 6e-3;
+        m->vy[n] = (double(rng() % 2001) - 1000.0) * 6e-3;
+        m->vz[n] = (double(rng() % 2001) - 1000.0) * 6e-3;
     }
     VelocityBoundary punch{"punch", {}, 2, -3.0, 0.0, 0.0};
     for (size_t n = 0; n < m->numNodes; ++n) {
@@ -316,11 +318,16 @@ TEST_CASE("the vectorised node phase gives the index-table forces", "[solver][to
     }
     std::vector<double> expected(3 * m->numNodes);
     for (size_t n = 0; n < m->numNodes; ++n) nodeInternalForce(*m, n, &expected[3 * n]);
+    // The node masses the node phase used: the cell phase may erode a cell these stresses crack
+    // through, after the velocities were set.
+    std::vector<int> cellsAtNode(m->numNodes);
+    for (size_t n = 0; n < m->numNodes; ++n) cellsAtNode[n] = m->nodeCellCount[n];
     rockStep(*m); // from rest: v = dt f / m
     const double nodeShare = m->cellMass / 8.0;
     double worst = 0;
     for (size_t n = 0; n < m->numNodes; ++n) {
-        const double mass = m->nodeCellCount[n] * nodeShare;
+        if (m->nodeCellCount[n] == 0) continue; // removed with an eroded cell (its velocity zeroed)
+        const double mass = cellsAtNode[n] * nodeShare;
         const double v[3] = {m->vx[n], m->vy[n], m->vz[n]};
         for (int i = 0; i < 3; ++i) {
             const double f = v[i] * mass / m->dt;

@@ -1,0 +1,141 @@
+#include "rock/Fragments.h"
+
+#include "rock/Hex.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace jetpick {
+namespace {
+
+/// Union-find with path halving and union by size.
+struct DisjointSets {
+    std::vector<uint32_t> parent, size;
+    explicit DisjointSets(size_t n) : parent(n), size(n, 1) { std::iota(parent.begin(), parent.end(), 0u); }
+    uint32_t find(uint32_t a) {
+        while (parent[a] != a) {
+            parent[a] = parent[parent[a]];
+            a = parent[a];
+        }
+        return a;
+    }
+    void unite(uint32_t a, uint32_t b) {
+        a = find(a);
+        b = find(b);
+        if (a == b) return;
+        if (size[a] < size[b]) std::swap(a, b);
+        parent[b] = a;
+        size[a] += size[b];
+    }
+};
+
+} // namespace
+
+std::vector<Fragment> findFragments(const RockModel& m) {
+    const size_t nc = m.numCells;
+    const RockTopology& t = m.topology;
+    const auto live = [&](uint32_t e) {
+        return e < nc && m.status[e] == static_cast<uint8_t>(CellStatus::Active);
+    };
+    std::vector<uint8_t> open(nc, 0);
+    for (size_t e = 0; e < nc; ++e) open[e] = live(uint32_t(e)) && crackOpen(m, e);
+
+    // Face neighbour of cell e along +axis: the cell in slot 7 of its local node 1 (+x), 2 (+y), 4 (+z).
+    constexpr int kPlusNode[3] = {1, 2, 4};
+    const auto neighbour = [&](size_t e, int axis) {
+        const uint32_t n = t.cellNodes[8 * e + kPlusNode[axis]];
+        return t.nodeCells[8 * size_t(n) + 7];
+    };
+
+    const auto forEachLink = [&](auto&& visit) {
+        for (size_t e = 0; e < nc; ++e) {
+            if (!live(uint32_t(e))) continue;
+            for (int axis = 0; axis < 3; ++axis) {
+                const uint32_t f = neighbour(e, axis);
+                if (live(f)) visit(uint32_t(e), f);
+            }
+        }
+    };
+
+    // The intact components, and which of them a boundary node holds.
+    DisjointSets intact(nc);
+    forEachLink([&](uint32_t e, uint32_t f) {
+        if (!open[e] && !open[f]) intact.unite(e, f);
+    });
+    std::vector<uint8_t> heldNode(m.numNodes, 0);
+    for (const Dashpot& d : m.dashpots) heldNode[d.node] = 1;
+    for (const VelocityBoundary& b : m.velocityBoundaries)
+        for (uint32_t n : b.nodes) heldNode[n] = 1;
+    std::vector<uint8_t> held(nc, 0), anchoredRoot(nc, 0);
+    for (size_t e = 0; e < nc; ++e) {
+        if (!live(uint32_t(e))) continue;
+        for (int a = 0; a < hex::kNodes && !held[e]; ++a) held[e] = heldNode[t.cellNodes[8 * e + a]];
+        if (held[e] && !open[e]) anchoredRoot[intact.find(uint32_t(e))] = 1;
+    }
+    // What stays: the anchored intact rock, and the open cells on its faces (the crack's skin on the
+    // bulk's side) or held themselves.
+    std::vector<uint8_t> stays(nc, 0);
+    for (size_t e = 0; e < nc; ++e)
+        if (live(uint32_t(e))) stays[e] = open[e] ? held[e] : anchoredRoot[intact.find(uint32_t(e))];
+    forEachLink([&](uint32_t e, uint32_t f) {
+        if (open[e] && !open[f] && anchoredRoot[intact.find(f)]) stays[e] = 1;
+        if (open[f] && !open[e] && anchoredRoot[intact.find(e)]) stays[f] = 1;
+    });
+    // Everything else moves, in pieces over its face links.
+    DisjointSets pieces(nc);
+    forEachLink([&](uint32_t e, uint32_t f) {
+        if (!stays[e] && !stays[f]) pieces.unite(e, f);
+    });
+    std::vector<uint32_t> slot(nc, kNoIndex);
+    std::vector<Fragment> fragments;
+    for (size_t e = 0; e < nc; ++e) {
+        if (!live(uint32_t(e)) || stays[e]) continue;
+        const uint32_t r = pieces.find(uint32_t(e));
+        if (slot[r] == kNoIndex) {
+            slot[r] = uint32_t(fragments.size());
+            fragments.emplace_back();
+        }
+        Fragment& f = fragments[slot[r]];
+        f.cells.push_back(uint32_t(e));
+        if (!open[e]) f.intact = true;
+    }
+    return fragments;
+}
+
+Release releaseFragment(RockModel& m, const Fragment& fragment) {
+    Release r;
+    const double volume = std::pow(m.dynamics.voxelSize, 3), nodeShare = m.cellMass / 8.0;
+    const double invHg = m.hourglassStiffness > 0 ? 1.0 / m.hourglassStiffness : 0.0;
+    double hourglass = 0;
+    for (uint32_t e : fragment.cells) {
+        if (m.status[e] != static_cast<uint8_t>(CellStatus::Active)) continue;
+        const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
+        double q2 = 0;
+        for (const PaddedArray<float>& q : m.hourglass) q2 += double(q[e]) * q[e];
+        hourglass += 0.5 * q2 * invHg;
+        r.stored += elasticEnergyDensity(m.material, s) * volume;
+        m.sxx[e] = m.syy[e] = m.szz[e] = m.sxy[e] = m.syz[e] = m.sxz[e] = 0.0;
+        for (PaddedArray<float>& q : m.hourglass) q[e] = 0.0f;
+        m.bulkStress[e] = 0.0f;
+        m.status[e] = static_cast<uint8_t>(CellStatus::Chipped);
+        ++r.cells;
+        for (int a = 0; a < hex::kNodes; ++a) {
+            const size_t n = m.topology.cellNodes[8 * e + a];
+            r.kinetic += 0.5 * nodeShare * (m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n]);
+            if (--m.nodeCellCount[n] == 0) {
+                m.vx[n] = m.vy[n] = m.vz[n] = 0.0;
+                ++m.removedNodes;
+            }
+        }
+    }
+    r.stored += hourglass;
+    m.hourglassEnergy -= hourglass;
+    m.hourglassEnergyAhead -= hourglass;
+    m.energy.kinetic -= r.kinetic;
+    m.energy.chips += r.stored + r.kinetic;
+    m.chippedCells += r.cells;
+    return r;
+}
+
+} // namespace jetpick
