@@ -73,15 +73,24 @@ std::vector<Fragment> findFragments(const RockModel& m) {
         for (int a = 0; a < hex::kNodes && !held[e]; ++a) held[e] = heldNode[t.cellNodes[8 * e + a]];
         if (held[e] && !open[e]) anchoredRoot[intact.find(uint32_t(e))] = 1;
     }
-    // What stays: the anchored intact rock, and the open cells on its faces (the crack's skin on the
-    // bulk's side) or held themselves.
+    // The open clusters (face-linked open cells). One stays when a boundary node holds it or it
+    // touches the bulk (the crack on the bulk's side); any other joins the intact pieces it touches.
+    DisjointSets clusters(nc);
+    forEachLink([&](uint32_t e, uint32_t f) {
+        if (open[e] && open[f]) clusters.unite(e, f);
+    });
+    std::vector<uint8_t> keptCluster(nc, 0);
+    for (size_t e = 0; e < nc; ++e)
+        if (live(uint32_t(e)) && open[e] && held[e]) keptCluster[clusters.find(uint32_t(e))] = 1;
+    forEachLink([&](uint32_t e, uint32_t f) {
+        if (open[e] && !open[f] && anchoredRoot[intact.find(f)]) keptCluster[clusters.find(e)] = 1;
+        if (open[f] && !open[e] && anchoredRoot[intact.find(e)]) keptCluster[clusters.find(f)] = 1;
+    });
     std::vector<uint8_t> stays(nc, 0);
     for (size_t e = 0; e < nc; ++e)
-        if (live(uint32_t(e))) stays[e] = open[e] ? held[e] : anchoredRoot[intact.find(uint32_t(e))];
-    forEachLink([&](uint32_t e, uint32_t f) {
-        if (open[e] && !open[f] && anchoredRoot[intact.find(f)]) stays[e] = 1;
-        if (open[f] && !open[e] && anchoredRoot[intact.find(e)]) stays[f] = 1;
-    });
+        if (live(uint32_t(e)))
+            stays[e] =
+                open[e] ? keptCluster[clusters.find(uint32_t(e))] : anchoredRoot[intact.find(uint32_t(e))];
     // Everything else moves, in pieces over its face links.
     DisjointSets pieces(nc);
     forEachLink([&](uint32_t e, uint32_t f) {

@@ -6,13 +6,15 @@
 // it carries no tension and across its plane only friction (rock/Material.h). What stays:
 //   - the anchored intact rock: the components of intact cells (face-linked) one of whose nodes the
 //     boundary holds (a spring or dashpot of the band's faces, or a fixed node): the bulk;
-//   - the open cells on the bulk's faces (the crack's skin on the bulk's side), and open cells the
-//     boundary holds.
-// Every other live cell moves: an intact block cut off by open cracks or removed cells, and the
-// rubble of open cells beyond the skin (a chip whose cracks are smeared over its cells). The moving
-// cells, face-linked, are the fragments; each leaves in one piece as a chip.
+//   - the clusters of open cells (face-linked) that touch the bulk or that the boundary holds: the
+//     cracks on the bulk's side, which carry compression and erode as before.
+// Every other live cell moves: intact blocks cut off by open cracks or removed cells, with the open
+// clusters they touch. The moving cells, face-linked, are the fragments; each leaves in one piece
+// as a chip. (A chip whose cracks are smeared over all its cells is an open cluster on the bulk: it
+// stays. Releasing such rubble beyond the crack's skin on the bulk was measured and found too eager:
+// docs/decisions/fragments-as-chips.md.)
 //
-// The search is two passes of a union-find over the cells' face links (the +x, +y, +z neighbours from
+// The search is three passes of a union-find over the cells' face links (the +x, +y, +z neighbours from
 // the topology's node-cell table), O(cells), no OpenVDB lookup.
 
 #include "rock/RockModel.h"

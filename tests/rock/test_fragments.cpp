@@ -73,12 +73,17 @@ std::set<std::vector<uint32_t>> oracleFragments(const RockModel& m) {
         for (uint32_t e : g) anchored = anchored || isHeld(e);
         if (anchored) bulk.insert(g.begin(), g.end());
     }
+    // Open clusters that a boundary node holds or that touch the bulk stay.
+    const auto [openComp, openGroups] = components([&](uint32_t e) { return isOpen(e); });
+    std::set<int> keptClusters;
+    for (size_t c = 0; c < openGroups.size(); ++c)
+        for (uint32_t e : openGroups[c]) {
+            bool keep = isHeld(e);
+            for (uint32_t f : neighbours(e)) keep = keep || bulk.count(f) > 0;
+            if (keep) keptClusters.insert(int(c));
+        }
     const auto stays = [&](uint32_t e) {
-        if (!isOpen(e)) return bulk.count(e) > 0;
-        if (isHeld(e)) return true;
-        for (uint32_t f : neighbours(e))
-            if (bulk.count(f)) return true;
-        return false;
+        return isOpen(e) ? keptClusters.count(openComp.at(e)) > 0 : bulk.count(e) > 0;
     };
     const auto moving = components([&](uint32_t e) { return !stays(e); }).second;
     std::set<std::vector<uint32_t>> out;
@@ -106,6 +111,19 @@ std::unique_ptr<RockModel> heldBlock(int nx, int ny, int nz, double h) {
     return m;
 }
 
+/// An 8 x 6 x 5 block of cells of edge h whose faces are the real block's: free but for its fixed
+/// bottom.
+std::unique_ptr<RockModel> freeBlock(double h) {
+    const int nx = 8, ny = 6, nz = 5;
+    auto m = test::rockBlock(nx, ny, nz, h);
+    CutBand band;
+    band.lo = {0, 0, -nz};
+    band.hi = {nx, ny, 0};
+    for (int f = 0; f < 5; ++f) band.blockFace[f] = true;
+    applyBandBoundary(*m, band, "absorbing", 0.0);
+    return m;
+}
+
 } // namespace
 
 TEST_CASE("intact rock held by its boundary has no fragment", "[fragments]") {
@@ -116,15 +134,8 @@ TEST_CASE("intact rock held by its boundary has no fragment", "[fragments]") {
 TEST_CASE("a slab above an open crack leaves as one fragment with the crack's cells kept", "[fragments]") {
     // The top layer of a block whose faces are all free but the bottom: a layer of open cells under
     // it, reaching the sides, cuts it off; the open layer lies on the anchored bulk and stays.
-    const int nx = 8, ny = 6, nz = 5;
     const double h = 1e-3;
-    auto m = test::rockBlock(nx, ny, nz, h);
-    CutBand band;
-    band.lo = {0, 0, -nz};
-    band.hi = {nx, ny, 0};
-    band.blockFace[0] = band.blockFace[1] = band.blockFace[2] = band.blockFace[3] = true; // free sides
-    band.blockFace[4] = true; // the block's bottom, fixed
-    applyBandBoundary(*m, band, "absorbing", 0.0);
+    auto m = freeBlock(h);
     std::vector<uint32_t> slab;
     for (size_t e = 0; e < m->numCells; ++e) {
         const Ijk& p = m->topology.cellIjk[e];
@@ -139,16 +150,25 @@ TEST_CASE("a slab above an open crack leaves as one fragment with the crack's ce
     for (size_t e = 0; e < m->numCells; ++e)
         if (m->topology.cellIjk[e].k == -2) m->crackStrain[e] = 0.5 * m->material.crackStrainFull;
     CHECK(findFragments(*m).empty());
-    // Two open layers: the upper one is rubble beyond the crack's skin and leaves with the slab.
-    std::vector<uint32_t> slabAndRubble;
+    // Two open layers: one crack on the bulk, it stays whole; the slab leaves alone.
     for (size_t e = 0; e < m->numCells; ++e) {
         const Ijk& p = m->topology.cellIjk[e];
         if (p.k == -2 || p.k == -3) m->crackStrain[e] = 1.5 * m->material.crackStrainFull;
-        if (p.k >= -2) slabAndRubble.push_back(uint32_t(e));
     }
     const std::vector<Fragment> g = findFragments(*m);
     REQUIRE(g.size() == 1);
-    CHECK(g[0].cells == slabAndRubble);
+    CHECK(g[0].cells == slab);
+    // An open cluster that touches neither the bulk nor the boundary leaves with what it touches: an
+    // open cell of the slab over an eroded hole in the crack goes with the slab.
+    for (size_t e = 0; e < m->numCells; ++e) {
+        const Ijk& p = m->topology.cellIjk[e];
+        if (p.k == -1 && p.i == 3 && p.j == 2) m->crackStrain[e] = 1.5 * m->material.crackStrainFull;
+        if (p.k == -2 && p.i == 3 && p.j == 2) m->status[e] = uint8_t(CellStatus::Eroded);
+    }
+    const std::vector<Fragment> whole = findFragments(*m);
+    REQUIRE(whole.size() == 1);
+    CHECK(whole[0].cells == slab);
+    CHECK(whole[0].intact);
 }
 
 TEST_CASE("fragments agree with a breadth-first oracle on random cracks and gaps", "[fragments]") {
@@ -176,19 +196,12 @@ TEST_CASE("fragments agree with a breadth-first oracle on random cracks and gaps
     const auto expected = oracleFragments(*m);
     CHECK(found(*m) == expected);
     CHECK(expected.size() > 2); // the draw made several fragments
-    UNSCOPED_INFO(expected.size());
 }
 
 TEST_CASE("a released fragment takes its energy to the chips' book and its nodes' mass",
           "[fragments][energy]") {
-    const int nx = 8, ny = 6, nz = 5;
     const double h = 1e-3;
-    auto m = test::rockBlock(nx, ny, nz, h);
-    CutBand band;
-    band.lo = {0, 0, -nz};
-    band.hi = {nx, ny, 0};
-    band.blockFace[0] = band.blockFace[1] = band.blockFace[2] = band.blockFace[3] = band.blockFace[4] = true;
-    applyBandBoundary(*m, band, "absorbing", 0.0);
+    auto m = freeBlock(h);
     // The slab above an open layer moves up as a whole at 1 m/s and is stressed uniformly.
     const double sigma = 2e6, v = 1.0;
     Fragment slab;
