@@ -487,6 +487,25 @@ inline double crackSlipLimit(const RockMaterial& m, double strength, double epsP
     return cohesion + m.crackFriction * std::max(-sigmaN, 0.0);
 }
 
+/// True when the shear traction on the crack plane of normal `n` (zero: no plane) is within
+/// crackSlipLimit() to returnCrackSlip()'s tolerance, or the cell has no crack: without branches, so
+/// that a loop over cells vectorises (the elastic trial's companion for cracked cells).
+template <class T>
+[[gnu::always_inline]] inline auto crackPlaneHolds(const RockMaterial& m, T strength, T epsP, T crack,
+                                                   const T n[3], const Sym6T<T>& s) {
+    const T tx = s.xx * n[0] + s.xy * n[1] + s.xz * n[2];
+    const T ty = s.xy * n[0] + s.yy * n[1] + s.yz * n[2];
+    const T tz = s.xz * n[0] + s.yz * n[1] + s.zz * n[2];
+    const T sigmaN = tx * n[0] + ty * n[1] + tz * n[2];
+    const T tau2 = tx * tx + ty * ty + tz * tz - sigmaN * sigmaN;
+    const T damageT = lanes::vmin(crack * m.invCrackStrainFull, T{} + 1.0);
+    const T cohesion =
+        (m.crackCohesion0 / m.kappa0) * dpKappa(m, epsP, strength) * (1.0 - m.crackCohesionLoss * damageT);
+    const T limit = cohesion + m.crackFriction * lanes::vmax(-sigmaN, T{} + 0.0);
+    const T bound = limit * (1.0 + 1.0e-12) + 1.0e-12 * m.kappa0;
+    return lanes::MaskOf<T>((crack <= 0.0) | (tau2 <= bound * bound));
+}
+
 /// Slip on the crack plane of unit normal `n`: when the plane's shear traction tau exceeds
 /// crackSlipLimit(), the stress loses (tau - limit) (n m^T + m n^T), m the direction of the shear
 /// traction: the traction's shear falls to the limit, its normal part and the other planes' normal
@@ -518,7 +537,7 @@ inline bool returnCrackSlip(const RockMaterial& m, double strength, double crack
 /// `strength` scales kappa and sigma_t of this cell (1 for the nominal rock). `normal` is the cell's
 /// crack normal: set here when the cell first cracks (the direction of the first opening), and from
 /// then on the plane of the crack's Coulomb law (returnCrackSlip()). Returns false when the step
-/// was certainly elastic (a cracked cell always goes through the returns: its plane may slip).
+/// was elastic (checked cheaply, and for a cracked cell also on its plane).
 ///
 /// The returns (docs/decisions/dp-rankine-returns.md): when the cone's or the cutoff's return alone
 /// leaves the stress inside the other, that return is the answer (the cone's first); otherwise the
@@ -528,7 +547,9 @@ inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de,
                          double& crack, float normal[3]) {
     const bool elastic = elasticTrialHolds(m, strength, de, s, epsP, crack);
     const bool hasPlane = crack > 0.0 && (normal[0] != 0.0f || normal[1] != 0.0f || normal[2] != 0.0f);
-    if (elastic && !hasPlane) return false;
+    const double n[3] = {normal[0], normal[1], normal[2]};
+    if (elastic && (!hasPlane || crackPlaneHolds(m, strength, epsP, crack, n, s))) return false;
+    bool returned = !elastic;
     const double crackBefore = crack;
     Eigen::Vector3d opened = Eigen::Vector3d::Zero();
     const auto cutoff = [&](Sym6& t, double& c) { return returnRankine(m, strength, t, c, &opened); };
@@ -561,9 +582,10 @@ inline bool updateStress(const RockMaterial& m, double strength, const Sym6& de,
             for (int i = 0; i < 3; ++i) normal[i] = float(opened(i));
         if (crack == 0.0 || (normal[0] == 0.0f && normal[1] == 0.0f && normal[2] == 0.0f)) break;
         if (!returnCrackSlip(m, strength, crack, normal, s, epsP)) break;
+        returned = true;
         if (insideCone(m, strength, s, epsP) && belowCutoff(m, strength, crack, s)) break;
     }
-    return true;
+    return returned;
 }
 
 /// updateStress() for a point without a recorded crack plane (the plane of a first crack is found

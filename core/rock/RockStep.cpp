@@ -516,12 +516,14 @@ static_assert(kChunk % lanes::kWidth == 0 && kChunk <= 64, "a chunk's flags fit 
     const Sym6T<T> old{load<T>(c.sxx + e), load<T>(c.syy + e), load<T>(c.szz + e),
                        load<T>(c.sxy + e), load<T>(c.syz + e), load<T>(c.sxz + e)};
     Sym6T<T> s = old;
-    const T crack = load<T>(c.crack + e);
-    // A cracked cell goes through pass 2 whatever its trial: its crack's plane may slip.
-    const Mask elastic =
-        lanes::andNot(elasticTrialHolds(*c.mat, lanes::toDouble(lanes::loadFloat<T>(c.strength + e)), de, s,
-                                        load<T>(c.epsP + e), crack),
-                      Mask(crack > zero));
+    const T crack = load<T>(c.crack + e), epsP = load<T>(c.epsP + e);
+    const T strength = lanes::toDouble(lanes::loadFloat<T>(c.strength + e));
+    // A cracked cell also needs its crack's plane to hold, or it goes to pass 2 to slip.
+    const T normal[3] = {lanes::toDouble(lanes::loadFloat<T>(c.normal[0] + e)),
+                         lanes::toDouble(lanes::loadFloat<T>(c.normal[1] + e)),
+                         lanes::toDouble(lanes::loadFloat<T>(c.normal[2] + e))};
+    const Mask trialHolds = elasticTrialHolds(*c.mat, strength, de, s, epsP, crack);
+    const Mask elastic = Mask(trialHolds & crackPlaneHolds(*c.mat, strength, epsP, crack, normal, s));
     const Mask keep = live & elastic;
     // This step's stress work, not yet seen by the node forces: elastic energy at step n is that
     // after this update minus this work.
