@@ -1,4 +1,5 @@
 // Welch spectra of force histories: Parseval, a pure sine, scipy.signal.welch, and `jetpick spectrum`.
+#include "SummaryFile.h"
 #include "analysis/Spectrum.h"
 #include "support/TestSupport.h"
 
@@ -80,6 +81,12 @@ TEST_CASE("power shares: a cell-scale sawtooth and a chip-scale wave in known pr
     const PowerShares p = powerShares(s, 0, h, d);
     CHECK(p.cellScale == Approx(9.0 / 25.0).epsilon(0.03));
     CHECK(p.longWave == Approx(16.0 / 25.0).epsilon(0.03));
+    // The summary's spectrum block carries them, with the dominant wavelength (the 20 mm wave).
+    const json j = spectrumJson(s, 2.0 / 60.0, d, x.front(), x.back(), h);
+    CHECK(j["cell_scale_power_fraction"].get<double>() == Approx(p.cellScale));
+    CHECK(j["long_wave_power_fraction"].get<double>() == Approx(p.longWave));
+    CHECK(j["dominant_wavelength_mm"].get<double>() == Approx(1e3 / s.dominant[0]));
+    CHECK(!spectrumJson(s, 2.0 / 60.0, d, x.front(), x.back()).contains("cell_scale_power_fraction"));
     // A flat signal has no shares.
     const PowerShares none = powerShares(welchSpectrum(x, {&z, &z, &z}, x.front(), x.back(), ws), 0, h, d);
     CHECK(none.cellScale == 0.0);
