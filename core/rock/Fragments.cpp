@@ -1,6 +1,7 @@
 #include "rock/Fragments.h"
 
 #include "rock/Hex.h"
+#include "rock/RockInternal.h"
 
 #include <algorithm>
 #include <cmath>
@@ -114,31 +115,12 @@ std::vector<Fragment> findFragments(const RockModel& m) {
 
 Release releaseFragment(RockModel& m, const Fragment& fragment) {
     Release r;
-    const double volume = std::pow(m.dynamics.voxelSize, 3), nodeShare = m.cellMass / 8.0;
-    const double invHg = m.hourglassStiffness > 0 ? 1.0 / m.hourglassStiffness : 0.0;
     double hourglass = 0;
     for (uint32_t e : fragment.cells) {
         if (m.status[e] != static_cast<uint8_t>(CellStatus::Active)) continue;
-        const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
-        double q2 = 0;
-        for (const PaddedArray<float>& q : m.hourglass) q2 += double(q[e]) * q[e];
-        hourglass += 0.5 * q2 * invHg;
-        r.stored += elasticEnergyDensity(m.material, s) * volume;
-        m.sxx[e] = m.syy[e] = m.szz[e] = m.sxy[e] = m.syz[e] = m.sxz[e] = 0.0;
-        for (PaddedArray<float>& q : m.hourglass) q[e] = 0.0f;
-        m.bulkStress[e] = 0.0f;
-        m.status[e] = static_cast<uint8_t>(CellStatus::Chipped);
+        hourglass += rockdetail::removeCell(m, e, CellStatus::Chipped, r.stored, r.kinetic);
         ++r.cells;
-        for (int a = 0; a < hex::kNodes; ++a) {
-            const size_t n = m.topology.cellNodes[8 * e + a];
-            r.kinetic += 0.5 * nodeShare * (m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n]);
-            if (--m.nodeCellCount[n] == 0) {
-                m.vx[n] = m.vy[n] = m.vz[n] = 0.0;
-                ++m.removedNodes;
-            }
-        }
     }
-    r.stored += hourglass;
     m.hourglassEnergy -= hourglass;
     m.hourglassEnergyAhead -= hourglass;
     m.energy.kinetic -= r.kinetic;

@@ -478,51 +478,59 @@ inline bool belowCutoff(const RockMaterial& m, double strength, double crack, co
 /// positive): c (1 - (1 - r) D_t) + tan(phi) max(-sigma_n, 0), with c the plane's cohesion c0
 /// softened with the cell's plastic strain as the cone's is, r the share an open crack keeps
 /// (rock.cracked_cohesion). Across a fully open crack at r = 0 only friction under compression is
-/// left (docs/theory.md §2.3).
-inline double crackSlipLimit(const RockMaterial& m, double strength, double epsP, double crack,
-                             double sigmaN) {
-    const double damageT = std::min(crack * m.invCrackStrainFull, 1.0);
-    const double cohesion =
-        m.crackCohesion0 * (dpKappa(m, epsP, strength) / m.kappa0) * (1.0 - m.crackCohesionLoss * damageT);
-    return cohesion + m.crackFriction * std::max(-sigmaN, 0.0);
-}
-
-/// True when the shear traction on the crack plane of normal `n` (zero: no plane) is within
-/// crackSlipLimit() to returnCrackSlip()'s tolerance, or the cell has no crack: without branches, so
-/// that a loop over cells vectorises (the elastic trial's companion for cracked cells).
+/// left (docs/theory.md §2.3). For one cell (T = double) or the lanes of several.
 template <class T>
-[[gnu::always_inline]] inline auto crackPlaneHolds(const RockMaterial& m, T strength, T epsP, T crack,
-                                                   const T n[3], const Sym6T<T>& s) {
-    const T tx = s.xx * n[0] + s.xy * n[1] + s.xz * n[2];
-    const T ty = s.xy * n[0] + s.yy * n[1] + s.yz * n[2];
-    const T tz = s.xz * n[0] + s.yz * n[1] + s.zz * n[2];
-    const T sigmaN = tx * n[0] + ty * n[1] + tz * n[2];
-    const T tau2 = tx * tx + ty * ty + tz * tz - sigmaN * sigmaN;
+[[gnu::always_inline]] inline T crackSlipLimit(const RockMaterial& m, T strength, T epsP, T crack, T sigmaN) {
     const T damageT = lanes::vmin(crack * m.invCrackStrainFull, T{} + 1.0);
     const T cohesion =
         (m.crackCohesion0 / m.kappa0) * dpKappa(m, epsP, strength) * (1.0 - m.crackCohesionLoss * damageT);
-    const T limit = cohesion + m.crackFriction * lanes::vmax(-sigmaN, T{} + 0.0);
-    const T bound = limit * (1.0 + 1.0e-12) + 1.0e-12 * m.kappa0;
+    return cohesion + m.crackFriction * lanes::vmax(-sigmaN, T{} + 0.0);
+}
+
+/// The shear traction on a plane beyond which returnCrackSlip() slips it: the limit, its relative
+/// round-off and an absolute slack of 1e-12 kappa0.
+template <class T>
+[[gnu::always_inline]] inline T crackSlipBound(const RockMaterial& m, T limit) {
+    return limit * (1.0 + 1.0e-12) + 1.0e-12 * m.kappa0;
+}
+
+/// The traction t = s n on the plane of normal n and its normal part sigma_n = n . t.
+template <class T, class N>
+[[gnu::always_inline]] inline void planeTraction(const Sym6T<T>& s, const N n[3], T t[3], T& sigmaN) {
+    t[0] = s.xx * n[0] + s.xy * n[1] + s.xz * n[2];
+    t[1] = s.xy * n[0] + s.yy * n[1] + s.yz * n[2];
+    t[2] = s.xz * n[0] + s.yz * n[1] + s.zz * n[2];
+    sigmaN = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+}
+
+/// True when the shear traction on the crack plane of normal `n` (zero: no plane) is within
+/// crackSlipBound(), or the cell has no crack: without branches, so that a loop over cells
+/// vectorises (the elastic trial's companion for cracked cells).
+template <class T>
+[[gnu::always_inline]] inline auto crackPlaneHolds(const RockMaterial& m, T strength, T epsP, T crack,
+                                                   const T n[3], const Sym6T<T>& s) {
+    T t[3], sigmaN;
+    planeTraction(s, n, t, sigmaN);
+    const T tau2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2] - sigmaN * sigmaN;
+    const T bound = crackSlipBound(m, crackSlipLimit(m, strength, epsP, crack, sigmaN));
     return lanes::MaskOf<T>((crack <= 0.0) | (tau2 <= bound * bound));
 }
 
 /// Slip on the crack plane of unit normal `n`: when the plane's shear traction tau exceeds
-/// crackSlipLimit(), the stress loses (tau - limit) (n m^T + m n^T), m the direction of the shear
+/// crackSlipBound(), the stress loses (tau - limit) (n m^T + m n^T), m the direction of the shear
 /// traction: the traction's shear falls to the limit, its normal part and the other planes' normal
 /// stresses along n and m do not change. The slip gamma = (tau - limit) / G adds gamma / sqrt(3) to
 /// the equivalent plastic strain (as a pure shear does). Returns true when it slipped.
 inline bool returnCrackSlip(const RockMaterial& m, double strength, double crack, const float n[3], Sym6& s,
                             double& epsP) {
-    const double nx = n[0], ny = n[1], nz = n[2];
-    const double tx = s.xx * nx + s.xy * ny + s.xz * nz;
-    const double ty = s.xy * nx + s.yy * ny + s.yz * nz;
-    const double tz = s.xz * nx + s.yz * ny + s.zz * nz;
-    const double sigmaN = tx * nx + ty * ny + tz * nz;
-    const double ux = tx - sigmaN * nx, uy = ty - sigmaN * ny, uz = tz - sigmaN * nz;
+    double t[3], sigmaN;
+    planeTraction(s, n, t, sigmaN);
+    const double ux = t[0] - sigmaN * n[0], uy = t[1] - sigmaN * n[1], uz = t[2] - sigmaN * n[2];
     const double tau = std::sqrt(ux * ux + uy * uy + uz * uz);
     const double limit = crackSlipLimit(m, strength, epsP, crack, sigmaN);
-    if (!(tau > limit * (1.0 + 1.0e-12) + 1.0e-12 * m.kappa0)) return false;
+    if (!(tau > crackSlipBound(m, limit))) return false;
     const double excess = tau - limit, mx = ux / tau, my = uy / tau, mz = uz / tau;
+    const double nx = n[0], ny = n[1], nz = n[2];
     s.xx -= excess * 2.0 * nx * mx;
     s.yy -= excess * 2.0 * ny * my;
     s.zz -= excess * 2.0 * nz * mz;

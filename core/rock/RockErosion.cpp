@@ -9,11 +9,32 @@
 
 namespace jetpick::rockdetail {
 
+double removeCell(RockModel& m, size_t e, CellStatus to, double& stored, double& kinetic) {
+    const double volume = std::pow(m.dynamics.voxelSize, 3), nodeShare = m.cellMass / 8.0;
+    const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
+    double hgEnergy = 0.0;
+    for (int i = 0; i < 12; ++i) hgEnergy += 0.5 * double(m.hourglass[i][e]) * m.hourglass[i][e];
+    const double cellHourglass = m.hourglassStiffness > 0 ? hgEnergy / m.hourglassStiffness : 0.0;
+    stored += elasticEnergyDensity(m.material, s) * volume + cellHourglass;
+    m.sxx[e] = m.syy[e] = m.szz[e] = m.sxy[e] = m.syz[e] = m.sxz[e] = 0.0;
+    for (PaddedArray<float>& q : m.hourglass) q[e] = 0.0f;
+    m.bulkStress[e] = 0.0f;
+    m.status[e] = static_cast<uint8_t>(to);
+    for (int a = 0; a < hex::kNodes; ++a) {
+        const size_t n = m.topology.cellNodes[8 * e + a];
+        const double v2 = m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n];
+        kinetic += 0.5 * nodeShare * v2; // momentum leaves with the mass
+        if (--m.nodeCellCount[n] == 0) {
+            m.vx[n] = m.vy[n] = m.vz[n] = 0.0;
+            ++m.removedNodes;
+        }
+    }
+    return cellHourglass;
+}
+
 double erosionPhase(RockModel& m) {
     double removedHourglass = 0.0;
     const size_t nb = m.cellBlockRuns.size() - 1;
-    const double nodeShare = m.cellMass / 8.0;
-    const double volume = std::pow(m.dynamics.voxelSize, 3);
     const std::vector<CellRun>& runs = m.topology.cellRuns;
     for (size_t b = 0; b < nb; ++b) {
         if (m.cellBlockSums[kCellSums * b + 2] == 0.0) continue;
@@ -21,27 +42,10 @@ double erosionPhase(RockModel& m) {
         const size_t end = last.first + last.length;
         for (size_t e = runs[m.cellBlockRuns[b]].first; e < end; ++e) {
             if (m.status[e] != 2) continue;
-            const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
-            double hgEnergy = 0.0;
-            for (int i = 0; i < 12; ++i) hgEnergy += 0.5 * double(m.hourglass[i][e]) * m.hourglass[i][e];
-            const double cellHourglass = m.hourglassStiffness > 0 ? hgEnergy / m.hourglassStiffness : 0.0;
-            m.energy.eroded += elasticEnergyDensity(m.material, s) * volume + cellHourglass;
-            removedHourglass += cellHourglass; // it left with the cell
-            m.sxx[e] = m.syy[e] = m.szz[e] = m.sxy[e] = m.syz[e] = m.sxz[e] = 0.0;
-            for (PaddedArray<float>& q : m.hourglass) q[e] = 0.0f;
-            m.bulkStress[e] = 0.0f;
-            m.status[e] = static_cast<uint8_t>(CellStatus::Eroded);
+            // Its energy is the eroded account's; the hourglass energy left with it.
+            removedHourglass += removeCell(m, e, CellStatus::Eroded, m.energy.eroded, m.energy.eroded);
             ++m.erodedCells;
             if (m.crackStrain[e] >= erosionCrackThreshold(m.material)) ++m.erodedByCrack;
-            for (int a = 0; a < hex::kNodes; ++a) {
-                const size_t n = m.topology.cellNodes[8 * e + a];
-                const double v2 = m.vx[n] * m.vx[n] + m.vy[n] * m.vy[n] + m.vz[n] * m.vz[n];
-                m.energy.eroded += 0.5 * nodeShare * v2; // momentum leaves with the mass
-                if (--m.nodeCellCount[n] == 0) {
-                    m.vx[n] = m.vy[n] = m.vz[n] = 0.0;
-                    ++m.removedNodes;
-                }
-            }
         }
     }
     return removedHourglass;

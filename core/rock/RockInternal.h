@@ -1,6 +1,6 @@
 #pragma once
-// Shared by the rock's own files (RockBuild, RockStep, RockErosion, RockEnergy) and by nothing else:
-// the work blocks the kernels reduce over, the scaled density, and the step's phase that lives in a
+// Shared by the rock's own files (RockBuild, RockStep, RockErosion, RockEnergy, Fragments) and by nothing
+// else: the work blocks the kernels reduce over, the scaled density, and the step's phase that lives in a
 // file of its own.
 
 #include "rock/RockModel.h"
@@ -27,5 +27,11 @@ inline double scaledDensity(const RockMaterial& mat, const RockDynamics& dyn) {
 /// their stored and kinetic energy booked as eroded. Returns the hourglass energy that left with
 /// them.
 double erosionPhase(RockModel& m);
+
+/// Removes live cell e (RockErosion.cpp): its stress, hourglass and bulk viscous forces go, its status
+/// becomes `to`, its nodes lose its mass (a node left without a live cell is removed, at rest) and the
+/// others keep their velocity. Adds its elastic and hourglass energy to `stored` and its nodes' share
+/// of kinetic energy to `kinetic`; returns its hourglass energy, J.
+double removeCell(RockModel& m, size_t e, CellStatus to, double& stored, double& kinetic);
 
 } // namespace jetpick::rockdetail

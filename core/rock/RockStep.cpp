@@ -518,12 +518,15 @@ static_assert(kChunk % lanes::kWidth == 0 && kChunk <= 64, "a chunk's flags fit 
     Sym6T<T> s = old;
     const T crack = load<T>(c.crack + e), epsP = load<T>(c.epsP + e);
     const T strength = lanes::toDouble(lanes::loadFloat<T>(c.strength + e));
-    // A cracked cell also needs its crack's plane to hold, or it goes to pass 2 to slip.
-    const T normal[3] = {lanes::toDouble(lanes::loadFloat<T>(c.normal[0] + e)),
-                         lanes::toDouble(lanes::loadFloat<T>(c.normal[1] + e)),
-                         lanes::toDouble(lanes::loadFloat<T>(c.normal[2] + e))};
-    const Mask trialHolds = elasticTrialHolds(*c.mat, strength, de, s, epsP, crack);
-    const Mask elastic = Mask(trialHolds & crackPlaneHolds(*c.mat, strength, epsP, crack, normal, s));
+    Mask elastic = elasticTrialHolds(*c.mat, strength, de, s, epsP, crack);
+    // A cracked cell also needs its crack's plane to hold, or it goes to pass 2 to slip (checked
+    // only in groups with a cracked cell: most of the rock has none).
+    if (lanes::laneBits(Mask(crack > zero)) != 0) {
+        const T normal[3] = {lanes::toDouble(lanes::loadFloat<T>(c.normal[0] + e)),
+                             lanes::toDouble(lanes::loadFloat<T>(c.normal[1] + e)),
+                             lanes::toDouble(lanes::loadFloat<T>(c.normal[2] + e))};
+        elastic = Mask(elastic & crackPlaneHolds(*c.mat, strength, epsP, crack, normal, s));
+    }
     const Mask keep = live & elastic;
     // This step's stress work, not yet seen by the node forces: elastic energy at step n is that
     // after this update minus this work.
