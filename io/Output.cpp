@@ -80,7 +80,7 @@ void writeRockVtu(const std::string& path, const RockModel& m) {
     std::vector<int64_t> connectivity, offsets;
     std::vector<uint8_t> types;
     const CellFields fields = cellFields(m);
-    std::vector<float> damage, vonMises, pressure, plastic;
+    std::vector<float> damage, vonMises, pressure, plastic, crackStrain, crackNormal;
     // VTK_HEXAHEDRON corner order in terms of our local node a = ix + 2 iy + 4 iz.
     constexpr int vtkOrder[8] = {0, 1, 3, 2, 4, 5, 7, 6};
     for (size_t e = 0; e < m.numCells; ++e) {
@@ -104,6 +104,8 @@ void writeRockVtu(const std::string& path, const RockModel& m) {
         vonMises.push_back(fields.vonMises[e] * 1e-6f);
         pressure.push_back(fields.pressure[e] * 1e-6f);
         plastic.push_back(fields.plasticStrain[e]);
+        crackStrain.push_back(fields.crackStrain[e]);
+        for (int i = 0; i < 3; ++i) crackNormal.push_back(fields.crackNormal[3 * e + i]);
     }
     std::ostringstream os;
     os << "<?xml version=\"1.0\"?>\n"
@@ -125,6 +127,8 @@ void writeRockVtu(const std::string& path, const RockModel& m) {
     dataArray(os, "Float32", "von_mises_MPa", 1, vonMises);
     dataArray(os, "Float32", "pressure_MPa", 1, pressure);
     dataArray(os, "Float32", "plastic_strain", 1, plastic);
+    dataArray(os, "Float32", "crack_strain", 1, crackStrain);
+    dataArray(os, "Float32", "crack_normal", 3, crackNormal);
     os << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
     writeTextAtomic(path, os.str());
 }

@@ -54,6 +54,8 @@ CellFields cellFields(const RockModel& m) {
     f.vonMises.resize(nc);
     f.pressure.resize(nc);
     f.plasticStrain.resize(nc);
+    f.crackStrain.resize(nc);
+    f.crackNormal.resize(3 * nc);
     f.eroded.resize(nc);
     for (size_t e = 0; e < nc; ++e) {
         const Sym6 s{m.sxx[e], m.syy[e], m.szz[e], m.sxy[e], m.syz[e], m.sxz[e]};
@@ -64,6 +66,8 @@ CellFields cellFields(const RockModel& m) {
         f.vonMises[e] = static_cast<float>(std::sqrt(3.0) * sqrtJ2(s));
         f.pressure[e] = static_cast<float>(-trace(s) / 3.0);
         f.plasticStrain[e] = static_cast<float>(m.plasticStrain[e]);
+        f.crackStrain[e] = static_cast<float>(m.crackStrain[e]);
+        for (int i = 0; i < 3; ++i) f.crackNormal[3 * e + i] = m.crackNormal[i][e];
     }
     return f;
 }

@@ -201,6 +201,8 @@ inline void nodePosition(const RockModel& m, size_t n, double x[3]) {
 /// Per-cell fields for output, one value per cell.
 struct CellFields {
     std::vector<float> damage, vonMises, pressure, plasticStrain;
+    std::vector<float> crackStrain; ///< crack opening / cell edge, -
+    std::vector<float> crackNormal; ///< the first crack's unit normal, 3 per cell (0: no crack)
     std::vector<uint8_t> eroded;
 };
 CellFields cellFields(const RockModel& model);

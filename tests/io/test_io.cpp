@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// An irregular rock with a known displacement field u = A x and damage rising along x.
+/// An irregular rock with a known displacement field u = A x, damage rising along x and a crack
+/// normal turning about z along x, (cos 0.1 i, sin 0.1 i, 0) in cell column i.
 std::unique_ptr<RockModel> patterned(const double A[3][3]) {
     std::vector<Ijk> cells;
     for (int i = 0; i < 30; ++i)
@@ -41,6 +42,10 @@ std::unique_ptr<RockModel> patterned(const double A[3][3]) {
     for (size_t e = 0; e < m->numCells; ++e) {
         const double xc = (m->topology.cellIjk[e].i + 0.5) * h;
         m->crackStrain[e] = m->material.crackStrainFull * std::min(1.0, xc / (20 * h));
+        const double turn = 0.1 * m->topology.cellIjk[e].i;
+        m->crackNormal[0][e] = float(std::cos(turn));
+        m->crackNormal[1][e] = float(std::sin(turn));
+        m->crackNormal[2][e] = 0.0f;
         if (m->topology.cellIjk[e].i == 29) m->status[e] = uint8_t(CellStatus::Eroded);
     }
     return m;
