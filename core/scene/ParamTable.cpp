@@ -133,6 +133,12 @@ std::vector<ParamSpec> buildTable() {
              "simulated pick speed over the physical speed (reported)"),
         real("pick.penalty_scale", "-", 1.0, 1.0e-3, 1.0e4, incl, M(pick.penaltyScale),
              "contact penalty stiffness multiplier"),
+        choice("pick.contact_law", {"penalty", "constraint"}, M(pick.contactLaw),
+               "penalty: a spring of pick.penalty_scale on each node (or face point) in the pick; "
+               "constraint: on each node the force that puts it on the pick's surface at the step's end"),
+        integer("pick.contact_face_points", 0, 8, M(pick.contactFacePoints),
+                "contact points along each edge of the rock's exposed faces (q: q x q per face, their "
+                "forces spread to the face's nodes by its shape functions); 0: contact on the nodes"),
         real("pick.window_ahead_depths", "-", 1.0, 0.5, 50.0, incl, M(pick.windowAhead),
              "active rock window ahead of the pick nose, in cutting depths"),
         real("pick.window_behind_depths", "-", 1.0, 0.0, 50.0, incl, M(pick.windowBehind),

@@ -71,9 +71,13 @@ struct PickDesc {
     double speed = 2.0 / 60.0;        ///< physical cutting speed, m/s (2 m/min)
     double speedUp = 300.0;           ///< simulated speed / physical speed, - (10 m/s)
     double penaltyScale = 1.0;        ///< contact penalty stiffness multiplier, -
-    double windowAhead = 3.0;         ///< active window ahead of the nose, in cutting depths
-    double windowBehind = 1.5;        ///< active window behind the pick's swept rear, in depths
-    double windowStep = 1.0;          ///< pick travel between window moves, in cutting depths
+    /// "penalty": k (-phi) on each point in the pick; "constraint": the force that puts a node on the
+    /// pick's surface at the end of the step (pick/Contact.h).
+    std::string contactLaw = "penalty";
+    int contactFacePoints = 0; ///< penalty points along each edge of an exposed face (0: the nodes)
+    double windowAhead = 3.0;  ///< active window ahead of the nose, in cutting depths
+    double windowBehind = 1.5; ///< active window behind the pick's swept rear, in depths
+    double windowStep = 1.0;   ///< pick travel between window moves, in cutting depths
 };
 
 /// Water and its equation of state (LS-DYNA Grueneisen constants of the study).

@@ -162,8 +162,11 @@ void CutSimulation::buildWindow(bool first) {
     }
     mWindow = w;
     const double k = contactStiffness(*mRock, mScene.pick.penaltyScale, mScene.pick.youngsModulus);
-    mRock->dt *= contactTimeStepFactor(*mRock, k);
-    if (!mContact) mContact = std::make_unique<PickContact>(mGeometry, k, mScene.pick.friction);
+    const bool constraint = mScene.pick.contactLaw == "constraint";
+    if (!constraint) mRock->dt *= contactTimeStepFactor(*mRock, k);
+    if (!mContact)
+        mContact = std::make_unique<PickContact>(mGeometry, k, mScene.pick.friction,
+                                                 mScene.pick.contactFacePoints, constraint);
     mRefreshEvery = std::max<size_t>(1, static_cast<size_t>(0.25 * h / (mSpeed * mRock->dt)));
     mReach = h;
     mWindowTipX = x;
@@ -227,6 +230,16 @@ void CutSimulation::step() {
     // This step's loads on the rock's nodes: the pick's contact, then the water's merged into them.
     m.nodeLoads.clear();
     const Vec3 onPick = mContact->apply(m, tip(), velocity);
+    // The contact's own loads (before the water's merge into them), for their work on the rock over
+    // the step at the mean of the node's half-step velocities.
+    const size_t contactLoads = mContact->loadsAppended();
+    mLoadVelocity.resize(3 * contactLoads);
+    for (size_t i = 0; i < contactLoads; ++i) {
+        const uint32_t n = m.nodeLoads[i].node;
+        mLoadVelocity[3 * i] = m.vx[n], mLoadVelocity[3 * i + 1] = m.vy[n],
+                          mLoadVelocity[3 * i + 2] = m.vz[n];
+    }
+    mContactLoads.assign(m.nodeLoads.begin(), m.nodeLoads.begin() + long(contactLoads));
     mSeconds.pick += since(t);
     JetStepReport jet;
     if (mJet) {
@@ -235,6 +248,11 @@ void CutSimulation::step() {
         mSeconds.jet += since(t);
     }
     rockStep(m);
+    for (size_t i = 0; i < contactLoads; ++i) {
+        const NodeLoad& l = mContactLoads[i];
+        const double v[3] = {m.vx[l.node], m.vy[l.node], m.vz[l.node]};
+        for (int c = 0; c < 3; ++c) mContactToRock += l.f[c] * 0.5 * (mLoadVelocity[3 * i + c] + v[c]) * m.dt;
+    }
     mSeconds.rock += since(t);
     mSmallestDt = std::min(mSmallestDt, m.dt);
     ++mStepsSinceRefresh;
@@ -243,6 +261,8 @@ void CutSimulation::step() {
     // work on the rock is the contact's alone.
     const double fcContact = -onPick[0];
     mPickWork += fcContact * mSpeed * m.dt;
+    mContactFriction += mContact->frictionPower() * m.dt;
+    mContactPenalty = mContact->penaltyEnergy();
     mTravel += mSpeed * m.dt;
     ForceSample sample{mTravel, m.time, fcContact - jet.forceOnPick[0], onPick[2] + jet.forceOnPick[2],
                        onPick[1] + jet.forceOnPick[1]};

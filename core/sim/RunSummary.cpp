@@ -124,6 +124,9 @@ RunSummary summarizeCut(const SceneDesc& scene, const CutSimulation& cut, const 
     c.massScaling = scene.rock.massScaling;
     c.kineticToInternal = cut.kineticToInternal();
     c.pickWork = cut.pickWork();
+    c.contactFrictionWork = cut.contactFrictionWork();
+    c.contactPenaltyEnergy = cut.contactPenaltyEnergy();
+    c.contactToRock = cut.contactWorkOnRock();
     c.penaltyStiffness = cut.penaltyStiffness();
     c.windowCellsMax = cut.largestWindowCells();
     c.windowMoves = cut.windowRebuilds();

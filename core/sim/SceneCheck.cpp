@@ -20,6 +20,10 @@ void checkScene(const SceneDesc& s) {
         if (cells > 5.0e7) fail("rock.voxel_mm", "the specimen would need more than 5e7 cells");
     }
     if (s.type == "cut") checkCutScene(s);
+    if (s.pick.contactLaw == "constraint" && s.pick.contactFacePoints > 0)
+        fail("pick.contact_face_points",
+             "the constraint contact acts on the nodes: set pick.contact_face_points "
+             "= 0 or pick.contact_law = \"penalty\"");
     // The crack band needs a softening branch that does not snap back within one cell.
     const double elasticStrain = s.rock.tensileStrength / s.rock.youngsModulus;
     const double crackStrain = 2.0 * s.rock.fractureEnergy / (s.rock.tensileStrength * s.rock.voxelSize);

@@ -95,6 +95,13 @@ TEST_CASE("the scene's checks throw one typed error naming the key", "[scene][er
         s.specimen.width = 10e-3;
         CHECK(sceneError(s).key == "rock.voxel_mm");
     }
+    SECTION("the constraint contact on face points") {
+        SceneDesc s;
+        s.pick.contactLaw = "constraint";
+        CHECK_NOTHROW(checkScene(s));
+        s.pick.contactFacePoints = 3;
+        CHECK(sceneError(s).key == "pick.contact_face_points");
+    }
     SECTION("the default scene runs") {
         CHECK_NOTHROW(checkScene(SceneDesc{}));
     }

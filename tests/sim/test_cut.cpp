@@ -9,6 +9,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <numeric>
 #include <omp.h>
 #include <set>
 
@@ -33,7 +35,13 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     // it: the rock's momentum change equals the impulse of the force on the pick, reversed, to
     // round-off, because the internal forces of every cell sum to zero. The round-off is that of
     // the node sums of the hourglass forces, which are summed in float: a random walk of about
-    // eps_float |Q| dt per force term and step, whose spread is tracked below.
+    // eps_float |Q| dt per force term and step, whose spread is tracked below. The penalty on the
+    // nodes and on 3 x 3 points of the exposed faces (whose forces the shape functions share out,
+    // summing to one), and the constraint on the nodes.
+    const int variant = GENERATE(0, 1, 2);
+    const int faceRows = variant == 1 ? 3 : 0;
+    const bool constraint = variant == 2;
+    INFO("points per face edge " << faceRows << ", constraint " << constraint);
     const RockMaterial mat = test::studyRockWith(
         [](RockConstants& c) { c.ucs = 1e12, c.tensileStrength = 1e11, c.fractureEnergy = 1e9; }, 1e-3);
     RockDynamics dyn = test::studyDynamics();
@@ -42,7 +50,7 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     const PickGeometry geometry(pickShapeFromScene(PickDesc{}));
     const double k = contactStiffness(*rock, 1.0);
     rock->dt *= contactTimeStepFactor(*rock, k);
-    PickContact contact(geometry, k, 0.2);
+    PickContact contact(geometry, k, 0.2, faceRows, constraint);
     const Vec3 velocity = {2.0, 0.0, -0.5};
     Vec3 tip = {3e-3, 0.0, -1e-3};
     Vec3 impulse = {0, 0, 0};
@@ -79,6 +87,105 @@ TEST_CASE("pick contact: the rock gains the momentum the pick gives it", "[cut][
     // The pick pushed forward and down: the rock moves that way.
     CHECK(impulse[0] > 0);
     CHECK(impulse[2] < 0);
+}
+
+TEST_CASE("face contact: the penalty pressure's integral, with no ripple at the cell size",
+          "[cut][contact]") {
+    // The nose pressed 0.25 mm into a flat rock of 1.25 mm cells: the contact patch is about one
+    // cell across. The oracle is the penalty pressure k / h^2 (-phi) over the undeformed surface,
+    // integrated on a grid 40 times finer than the cells. On a flat surface the node contact is the
+    // product rule with the nodes as points, the faces' q x q points the midpoint rule on squares of
+    // h / q: both tend to the oracle, the faces' the faster, and the nodes' answer jumps as the
+    // patch slides from node to node.
+    const double h = 1.25e-3, depth = 0.25e-3;
+    auto rock = test::rockBlock(16, 16, 4, h);
+    const PickGeometry geometry(pickShapeFromScene(PickDesc{}));
+    const double k = contactStiffness(*rock, 1.0);
+    const Vec3 velocity = {0, 0, 0};
+    const auto oracle = [&](const Vec3& tip) {
+        const double dA = h / 40;
+        Vec3 f = {0, 0, 0};
+        for (double x = tip[0] - 4 * h; x < tip[0] + 4 * h; x += dA)
+            for (double y = tip[1] - 4 * h; y < tip[1] + 4 * h; y += dA) {
+                Vec3 n;
+                const double phi = geometry.signedDistance({x + dA / 2, y + dA / 2, 0.0}, tip, n);
+                if (phi < 0)
+                    for (int i = 0; i < 3; ++i) f[i] -= k / (h * h) * -phi * n[i] * dA * dA;
+            }
+        return f; // on the pick
+    };
+    const auto ripple = [](const std::vector<double>& f) {
+        const auto [lo, hi] = std::minmax_element(f.begin(), f.end());
+        double mean = 0;
+        for (double v : f) mean += v / double(f.size());
+        return (*hi - *lo) / mean;
+    };
+    std::vector<double> exact;
+    std::map<int, std::vector<double>> found; // by points per face edge (0: nodes)
+    for (int s = 0; s < 10; ++s) {
+        const Vec3 tip = {8 * h + s * h / 10, 8 * h + 0.3 * h, -depth};
+        exact.push_back(oracle(tip)[2]);
+        for (int q : {0, 1, 2, 3, 6}) {
+            PickContact contact(geometry, k, 0.2, q);
+            contact.refresh(*rock, tip, 0.0, h);
+            rock->nodeLoads.clear();
+            const Vec3 onPick = contact.apply(*rock, tip, velocity);
+            Vec3 sum = {0, 0, 0};
+            std::set<uint32_t> nodes;
+            for (const NodeLoad& l : rock->nodeLoads) {
+                CHECK(nodes.insert(l.node).second); // one load per node
+                for (int i = 0; i < 3; ++i) sum[i] += l.f[i];
+            }
+            for (int i = 0; i < 3; ++i)
+                CHECK(sum[i] == Approx(-onPick[i]).margin(1e-9 * std::abs(onPick[2])));
+            found[q].push_back(onPick[2]);
+        }
+    }
+    REQUIRE(ripple(exact) < 1e-3); // the surface is flat: the pressure's integral does not move with x
+    const double mean = std::accumulate(exact.begin(), exact.end(), 0.0) / double(exact.size());
+    REQUIRE(mean > 0);
+    INFO("ripple nodes " << ripple(found[0]) << ", q = 1 " << ripple(found[1]) << ", q = 2 "
+                         << ripple(found[2]) << ", q = 3 " << ripple(found[3]) << ", q = 6 "
+                         << ripple(found[6]));
+    CHECK(ripple(found[0]) > 0.1);                    // nodes: the force jumps by tens of per cent
+    CHECK(ripple(found[3]) < 0.1 * ripple(found[0])); // faces: by a few
+    CHECK(ripple(found[6]) < 0.5 * ripple(found[3]));
+    for (size_t s = 0; s < exact.size(); ++s) CHECK(found[6][s] == Approx(exact[s]).epsilon(0.05));
+}
+
+TEST_CASE("the constraint contact puts each node it meets on the pick's surface", "[cut][contact]") {
+    // An unstressed block moving up into the nose, the node under it 0.2 % of a cell short of the
+    // surface: within the step the motion would carry it about 4 % of a cell into the pick. The
+    // penalty acts on where the node is (outside), the constraint on where it would go. The rock's internal
+    // forces at the step's start are zero, so the constraint's force is all that changes their motion: after
+    // the step they lie on the surface (to second order in the penetration over the nose radius), friction
+    // aside (none here). The penalty leaves them inside.
+    const double h = 1e-3;
+    for (bool constraint : {true, false}) {
+        auto rock = test::rockBlock(8, 8, 3, h);
+        const PickGeometry geometry(pickShapeFromScene(PickDesc{}));
+        const double k = contactStiffness(*rock, 1.0);
+        const double v = 0.05 * h / rock->dt;
+        for (size_t n = 0; n < rock->numNodes; ++n) rock->vz[n] = v;
+        const Vec3 tip = {4.1 * h, 4.05 * h, 0.002 * h}; // the top surface is at z = 0
+        PickContact contact(geometry, k, 0.0, 0, constraint);
+        contact.refresh(*rock, tip, 0.0, h);
+        rock->nodeLoads.clear();
+        const Vec3 onPick = contact.apply(*rock, tip, {0, 0, 0});
+        CHECK(contact.inContact() == (constraint ? 1u : 0u));
+        if (constraint) CHECK(onPick[2] > 0); // the rock pushes the pick up
+        rockStep(*rock);
+        const uint32_t under = rock->index->nodeIndex({4, 4, 0});
+        REQUIRE(under != kNoIndex);
+        const Vec3 at = {4 * h + rock->ux[under], 4 * h + rock->uy[under], rock->uz[under]};
+        Vec3 normal;
+        const double gap = geometry.signedDistance(at, tip, normal);
+        INFO("constraint " << constraint << ": the node's distance from the surface " << gap / h << " h");
+        if (constraint)
+            CHECK(std::abs(gap) < 1e-9 * h);
+        else
+            CHECK(gap < -0.03 * h);
+    }
 }
 
 TEST_CASE("the contact adds its loads to those already on the rock's nodes", "[cut][contact]") {
