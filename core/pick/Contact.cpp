@@ -81,7 +81,22 @@ void PickContact::refresh(const RockModel& m, const Vec3& tip, double surfaceZ, 
             }
 }
 
+Vec3 PickContact::pointForce(const Vec3& normal, double fn, const Vec3& rel, double mass, double dt) {
+    const double vn = rel[0] * normal[0] + rel[1] * normal[1] + rel[2] * normal[2];
+    const Vec3 vt = {rel[0] - vn * normal[0], rel[1] - vn * normal[1], rel[2] - vn * normal[2]};
+    const double speed = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
+    const double ft = std::min(mFriction * fn, mass * speed / dt);
+    mFrictionPower += ft * speed;
+    Vec3 f;
+    for (int i = 0; i < 3; ++i) f[i] = fn * normal[i] - (speed > 0 ? ft * vt[i] / speed : 0.0);
+    return f;
+}
+
 Vec3 PickContact::apply(RockModel& m, const Vec3& tip, const Vec3& velocity) {
+    mInContact = 0;
+    mDeepest = 0;
+    mFrictionPower = 0;
+    mPenaltyEnergy = 0;
     const size_t before = m.nodeLoads.size();
     const Vec3 onPick = mFaceRows > 0 ? applyFaces(m, tip, velocity) : applyNodes(m, tip, velocity);
     mLoadsAppended = m.nodeLoads.size() - before;
@@ -89,10 +104,6 @@ Vec3 PickContact::apply(RockModel& m, const Vec3& tip, const Vec3& velocity) {
 }
 
 Vec3 PickContact::applyNodes(RockModel& m, const Vec3& tip, const Vec3& velocity) {
-    mInContact = 0;
-    mDeepest = 0;
-    mFrictionPower = 0;
-    mPenaltyEnergy = 0;
     const double h = m.dynamics.voxelSize, nodeShare = m.cellMass / 8.0;
     Vec3 onPick = {0, 0, 0};
     for (uint32_t n : mCandidates) {
@@ -116,17 +127,12 @@ Vec3 PickContact::applyNodes(RockModel& m, const Vec3& tip, const Vec3& velocity
             fn = mStiffness * -phi;
         }
         const Vec3 rel = {m.vx[n] - velocity[0], m.vy[n] - velocity[1], m.vz[n] - velocity[2]};
-        const double vn = rel[0] * normal[0] + rel[1] * normal[1] + rel[2] * normal[2];
-        const Vec3 vt = {rel[0] - vn * normal[0], rel[1] - vn * normal[1], rel[2] - vn * normal[2]};
-        const double speed = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
-        const double stick = cells * nodeShare * speed / m.dt;
-        const double ft = std::min(mFriction * fn, stick);
-        mFrictionPower += ft * speed;
         if (!mConstraint) mPenaltyEnergy += 0.5 * fn * -phi;
         NodeLoad load{n, {}};
+        const Vec3 f = pointForce(normal, fn, rel, cells * nodeShare, m.dt);
         for (int i = 0; i < 3; ++i) {
-            load.f[i] = fn * normal[i] - (speed > 0 ? ft * vt[i] / speed : 0.0);
-            onPick[i] -= load.f[i];
+            load.f[i] = f[i];
+            onPick[i] -= f[i];
         }
         m.nodeLoads.push_back(load);
         ++mInContact;
@@ -136,10 +142,6 @@ Vec3 PickContact::applyNodes(RockModel& m, const Vec3& tip, const Vec3& velocity
 }
 
 Vec3 PickContact::applyFaces(RockModel& m, const Vec3& tip, const Vec3& velocity) {
-    mInContact = 0;
-    mDeepest = 0;
-    mFrictionPower = 0;
-    mPenaltyEnergy = 0;
     const double h = m.dynamics.voxelSize, nodeShare = m.cellMass / 8.0;
     const int q = mFaceRows;
     const double kPoint = mStiffness / double(q * q);
@@ -181,17 +183,9 @@ Vec3 PickContact::applyFaces(RockModel& m, const Vec3& tip, const Vec3& velocity
                 if (phi >= 0) continue;
                 const double fn = kPoint * -phi;
                 const Vec3 rel = {vp[0] - velocity[0], vp[1] - velocity[1], vp[2] - velocity[2]};
-                const double vn = rel[0] * normal[0] + rel[1] * normal[1] + rel[2] * normal[2];
-                const Vec3 vt = {rel[0] - vn * normal[0], rel[1] - vn * normal[1], rel[2] - vn * normal[2]};
-                const double speed = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
-                const double ft = std::min(mFriction * fn, pointMass * speed / m.dt);
-                mFrictionPower += ft * speed;
                 mPenaltyEnergy += 0.5 * fn * -phi;
-                Vec3 fp;
-                for (int d = 0; d < 3; ++d) {
-                    fp[d] = fn * normal[d] - (speed > 0 ? ft * vt[d] / speed : 0.0);
-                    onPick[d] -= fp[d];
-                }
+                const Vec3 fp = pointForce(normal, fn, rel, pointMass, m.dt);
+                for (int d = 0; d < 3; ++d) onPick[d] -= fp[d];
                 for (int c = 0; c < 4; ++c) {
                     uint32_t& slot = mSlot[f.node[c]];
                     if (slot == kNoIndex) {

@@ -76,6 +76,9 @@ class PickContact {
     struct Face {
         uint32_t cell, across, node[4];
     };
+    /// The normal force fn along `normal` and the capped Coulomb friction against `rel`, the point's
+    /// velocity relative to the pick, for a point of mass `mass`; books the friction's power.
+    Vec3 pointForce(const Vec3& normal, double fn, const Vec3& rel, double mass, double dt);
     Vec3 applyNodes(RockModel& rock, const Vec3& tip, const Vec3& velocity);
     Vec3 applyFaces(RockModel& rock, const Vec3& tip, const Vec3& velocity);
 
