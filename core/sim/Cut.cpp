@@ -262,7 +262,6 @@ void CutSimulation::step() {
     const double fcContact = -onPick[0];
     mPickWork += fcContact * mSpeed * m.dt;
     mContactFriction += mContact->frictionPower() * m.dt;
-    mContactPenalty = mContact->penaltyEnergy();
     mTravel += mSpeed * m.dt;
     ForceSample sample{mTravel, m.time, fcContact - jet.forceOnPick[0], onPick[2] + jet.forceOnPick[2],
                        onPick[1] + jet.forceOnPick[1]};

@@ -69,7 +69,9 @@ class CutSimulation {
     /// Work the pick has done: integral of Fc times the pick speed over time, J.
     double pickWork() const { return mPickWork; }
     double contactFrictionWork() const { return mContactFriction; } ///< friction's work in the contact, J
-    double contactPenaltyEnergy() const { return mContactPenalty; } ///< stored in the penalty now, J
+    double contactPenaltyEnergy() const {
+        return mContact->penaltyEnergy();
+    }                                                           ///< stored in the penalty now, J
     double contactWorkOnRock() const { return mContactToRock; } ///< the contact loads' work on the rock, J
     /// Every cell removed so far (eroded), frozen or still in the window.
     std::vector<Ijk> removedCells() const;
@@ -121,7 +123,7 @@ class CutSimulation {
     double mReach = 0;              ///< contact candidate distance, m
     size_t mStepsSinceRefresh = 0, mRefreshEvery = 1;
     double mPickWork = 0;
-    double mContactFriction = 0, mContactPenalty = 0, mContactToRock = 0;
+    double mContactFriction = 0, mContactToRock = 0;
     std::vector<NodeLoad> mContactLoads; ///< this step's contact loads, before the water's join them
     std::vector<double> mLoadVelocity;   ///< their nodes' velocities before the step
     double mMaxTensile = 0, mMaxCompressive = 0, mKineticSum = 0, mInternalSum = 0, mSmallestDt = 1e300;

@@ -127,6 +127,7 @@ RunSummary summarizeCut(const SceneDesc& scene, const CutSimulation& cut, const 
     c.contactFrictionWork = cut.contactFrictionWork();
     c.contactPenaltyEnergy = cut.contactPenaltyEnergy();
     c.contactToRock = cut.contactWorkOnRock();
+    c.contactLost = c.pickWork - c.contactFrictionWork - c.contactPenaltyEnergy - c.contactToRock;
     c.penaltyStiffness = cut.penaltyStiffness();
     c.windowCellsMax = cut.largestWindowCells();
     c.windowMoves = cut.windowRebuilds();

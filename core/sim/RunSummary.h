@@ -74,9 +74,9 @@ struct CutRecord {
     // The pick.
     double pickSpeed = 0, speedUp = 0, massScaling = 0, kineticToInternal = 0, pickWork = 0,
            penaltyStiffness = 0; ///< m/s, -, -, -, J, N/m
-    /// The pick's work split: friction in the contact, the penalty's store now, and what the rock's
-    /// nodes received (the rock's external work less the water's), J.
-    double contactFrictionWork = 0, contactPenaltyEnergy = 0, contactToRock = 0;
+    /// The pick's work split: friction in the contact, the penalty's store now, what the rock's
+    /// nodes received and the rest (lost in the contact), J.
+    double contactFrictionWork = 0, contactPenaltyEnergy = 0, contactToRock = 0, contactLost = 0;
     // The rock's window.
     size_t windowCellsMax = 0, windowMoves = 0, erodedCells = 0, erodedByTension = 0;
     double voxelSize = 0, erosionCrackStrain = 0, timeStep = 0, criticalTimeStep = 0, bytesPerCell = 0;
