@@ -58,12 +58,12 @@ int runKerf(const SceneDesc& scene, RunContext& ctx) {
     writeTextAtomic(out + "/kerf_history.csv", history.str());
     // The cells the water reached or has eroded into, at the end: where the water's pressure stands.
     std::ostringstream cells;
-    cells << "x_mm,y_mm,z_mm,eroded_depth_mm,pressure_MPa\n";
+    cells << "x_mm,y_mm,z_mm,eroded_depth_mm,pressure_MPa,pore_MPa\n";
     const double h = scene.rock.voxelSize;
     for (const JetErosion::Tracked& c : kerf.jet().erosion().trackedCells())
-        cells << fmt::format("{:.4f},{:.4f},{:.4f},{:.5f},{:.4f}\n", (c.ijk.i + 0.5) * h * 1e3,
+        cells << fmt::format("{:.4f},{:.4f},{:.4f},{:.5f},{:.4f},{:.4f}\n", (c.ijk.i + 0.5) * h * 1e3,
                              (c.ijk.j + 0.5) * h * 1e3, (c.ijk.k + 0.5) * h * 1e3, c.depth * 1e3,
-                             c.pressure * 1e-6);
+                             c.pressure * 1e-6, c.pore * 1e-6);
     writeTextAtomic(out + "/kerf_cells.csv", cells.str());
 
     RunSummary summary = summarizeKerf(scene, kerf, runSeconds);

@@ -27,6 +27,15 @@ json erosionJson(const JetErosionLaw& law, double pressureMax, double partialVol
             {"bed_over_jet_speed", jetSpeed > 0 ? bedSpeed / jetSpeed : 0.0}};
 }
 
+/// The cap on the water's load on a rock cell (coupling/RockWall.h).
+json loadCapJson(const LoadCapRecord& c) {
+    return {{"cap_MPa", c.cap * 1e-6},
+            {"impulse_delivered_N_s", c.delivered},
+            {"impulse_lost_N_s", c.lost},
+            {"cell_loads", c.cellLoads},
+            {"cell_loads_at_cap", c.capped}};
+}
+
 json timingJson(const RunTiming& t) {
     return {
         {"wall_s", t.wall},
@@ -75,6 +84,7 @@ json jetJson(const JetRecord& j) {
             {"pore_effective_max_MPa", j.poreEffectiveMax * 1e-6},
             {"erosion", erosionJson(j.erosionLaw, j.erosionPressureMax, j.erosionPartialVolume,
                                     j.erosionBedSpeed, j.speed)},
+            {"load_cap", loadCapJson(j.loadCap)},
             {"speed_m_per_s", j.speed},
             {"exit_speed_mean_m_per_s", j.exitSpeedMean},
             {"exit_from_tip_mm", mm3(j.exitFromTip)},
@@ -214,7 +224,8 @@ json kerfJson(const RunSummary& s, const KerfRecord& k, const json& version) {
               {"coupling_rate", k.couplingRate},
               {"force_on_rock_mean_N", k.meanPush},
               {"water_steps", k.waterSteps},
-              {"erosion", erosionJson(k.law, k.pressureMax, k.partialVolume, k.bedSpeed, k.jetSpeed)}}},
+              {"erosion", erosionJson(k.law, k.pressureMax, k.partialVolume, k.bedSpeed, k.jetSpeed)},
+              {"load_cap", loadCapJson(k.loadCap)}}},
             {"traverse",
              {{"physical_m_per_min", k.physicalSpeed * 60.0},
               {"speed_up", k.speedUp},

@@ -19,6 +19,9 @@ Vec3 plus(const Vec3& a, const Vec3& b) {
 /// How far the region reaches behind the tip or the aim point, whichever is farther back: the
 /// water behind it runs off along the cut groove, where the pick no longer cuts.
 constexpr double kBehind = 4e-3;
+/// The free jet, carried with the pick below coupling rate 1: water moving along the jet's axis,
+/// relative to the pick, at this fraction of the jet's speed or more.
+constexpr double kFreeJet = 0.8;
 /// How far round the nozzle's exit the region reaches: its buffer layers upstream (three spacings,
 /// under a millimetre at every preset) and the jet's radius.
 constexpr double kNozzleMargin = 2e-3;
@@ -49,6 +52,7 @@ JetErosionLaw erosionLaw(const SceneDesc& scene, const JetLayout& layout) {
     law.threshold = scene.rock.jetThreshold;
     law.rate = scene.rock.jetErosionRate;
     law.weakening = scene.rock.jetWeakening;
+    law.poreFill = scene.rock.jetPoreFill;
     law.cap = 0.5 * scene.water.density * layout.speed * layout.speed;
     law.filterTime = 4.0 * layout.radius / fluidParamsFromScene(scene.water).eos.c;
     return law;
@@ -67,6 +71,8 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     mWall.trackPressure(mPore || mErosion.enabled());
     // The water in a crack stands at most at the jet's stagnation pressure (coupling/PorePressure.h).
     mPorePressure.setCap(0.5 * scene.water.density * mLayout.speed * mLayout.speed);
+    // Nor does the jet's load on a cell go above it (coupling/RockWall.h).
+    if (scene.jet.loadCap) mWall.setLoadCap(0.5 * scene.water.density * mLayout.speed * mLayout.speed);
     sph::NozzleDesc nd;
     nd.exit = plus(tip, mLayout.exit);
     nd.axis = mLayout.direction;
@@ -360,7 +366,10 @@ void JetCut::carryWithPick(double rockDt, const Vec3& pickVelocity) {
     // placed once per water batch: it moves f dt |v|, a micrometre, during a step). Water
     // the carry would push into the rock stays at the rock.
     const std::array<double, 3> d{pickVelocity[0] * carry, pickVelocity[1] * carry, pickVelocity[2] * carry};
-    mFluid->carry(d, rockDt);
+    if (mScene.jet.carry == "all")
+        mFluid->carry(d, rockDt);
+    else // the free jet only: water that has met a wall is the rock's, in the rock's frame
+        mFluid->carryJet(d, rockDt, mLayout.direction, pickVelocity, kFreeJet * mNozzle->speed());
     mNozzle->shift(d);
 }
 

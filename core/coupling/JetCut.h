@@ -10,10 +10,14 @@
 // in which it owes nothing takes none. The rock carries the mean force of the last water steps
 // until the next ones:
 //   f = 1    both run on one clock: the impulse the water loses is the one the rock gains;
-//   f < 1    the water runs on a slower clock. The jet is quasi-steady in the pick's frame, so the
-//            water field is carried along with the pick by (1 - f) of each rock step's travel, and
-//            the rock sees the steady jet's mean force all the time; what the water gives up per
-//            unit of its time is then f of what the rock receives.
+//   f < 1    the water runs on a slower clock. The free jet is quasi-steady in the pick's frame,
+//            so it is carried along with the pick by (1 - f) of each rock step's travel (`jet.carry
+//            = "jet"`: the water moving along the jet's axis at kFreeJet of its speed or more,
+//            relative to the pick); the water that has met the rock lies or runs in the rock's
+//            frame and is not (carrying it too, `jet.carry = "all"`, pushes the kerf's water
+//            along with the jet into a cushion under it: docs/decisions/jet-erosion-clock.md). The
+//            rock sees the jet's mean force all the time; what the water gives up per unit of its
+//            time is then f of what the rock receives.
 // Exposure under the pick speed-up: at every speed-up and coupling rate the rock sees the jet's
 // full force, and its laws have no time in them; but the rock's dynamics do: the damage the jet's
 // load does to a point grows with the rock's time under it (cracked cells opening, eroding, the
@@ -151,6 +155,8 @@ class JetCut {
     double poreEffectiveMax() const { return mPoreEffectiveMax; }
     /// The jet's surface erosion (its law, the cells it tracks, its partial cells' volume).
     const JetErosion& erosion() const { return mErosion; }
+    /// The rock's wall for the water, with its load cap's books (RockWall::setLoadCap()).
+    const RockWall& rockWall() const { return mWall; }
     double poreCellsMean() const { return mBatches ? double(mPoreCellSum) / double(mBatches) : 0.0; }
 
   private:

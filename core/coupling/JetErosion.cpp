@@ -20,6 +20,21 @@ constexpr int kFace[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0
 
 } // namespace
 
+double erodedDepth(const JetErosionLaw& law, double pressure, double pore, double time) {
+    if (!(law.poreFill > 0.0)) return law.rate * std::max(pressure - law.threshold, 0.0) * time;
+    const double a = pressure - pore;
+    if (!(a > law.threshold)) return 0.0;
+    // The drive a exp(-t / tau) - p_th stays positive until t* = tau ln(a / p_th) (for ever at p_th = 0).
+    const double tau = law.poreFill;
+    const double until = law.threshold > 0.0 ? std::min(time, tau * std::log(a / law.threshold)) : time;
+    return law.rate * (tau * a * -std::expm1(-until / tau) - law.threshold * until);
+}
+
+double filledPores(const JetErosionLaw& law, double pressure, double pore, double time) {
+    if (!(law.poreFill > 0.0)) return 0.0;
+    return pressure - (pressure - pore) * std::exp(-time / law.poreFill);
+}
+
 JetErosion::State& JetErosion::track(const RockModel& rock, uint32_t cell, const Ijk& c) {
     const auto [it, made] = mState.try_emplace(ijkKey(c));
     State& s = it->second;
@@ -46,9 +61,13 @@ void JetErosion::sample(const RockModel& rock, const std::vector<WetCell>& wet, 
         s.pressure += w * std::min(c.pressure, mLaw.cap);
         mPressureMax = std::max(mPressureMax, s.pressure);
     }
-    // Cells the water has left, with nothing eroded, are forgotten once their pressure is gone.
-    for (auto it = mState.begin(); it != mState.end();)
-        it = it->second.depth == 0.0 && it->second.pressure < 1e-6 * mLaw.threshold ? mState.erase(it) : ++it;
+    // Cells the water has left, with nothing eroded, are forgotten once their pressure and their
+    // pores' are gone.
+    const double gone = 1e-6 * std::max(mLaw.threshold, 1.0);
+    for (auto it = mState.begin(); it != mState.end();) {
+        const State& s = it->second;
+        it = s.depth == 0.0 && s.pressure < gone && s.pore < gone ? mState.erase(it) : ++it;
+    }
 }
 
 size_t JetErosion::advance(RockModel& rock, double physicalTime) {
@@ -56,9 +75,11 @@ size_t JetErosion::advance(RockModel& rock, double physicalTime) {
     const double h = rock.dynamics.voxelSize;
     mErode.clear();
     for (auto& [key, s] : mState) {
-        const double excess = s.pressure - mLaw.threshold;
-        if (!(excess > 0.0) || !live(rock, s.cell)) continue;
-        s.depth += mLaw.rate * excess * physicalTime;
+        if (!live(rock, s.cell)) continue;
+        const double de = erodedDepth(mLaw, s.pressure, s.pore, physicalTime);
+        s.pore = filledPores(mLaw, s.pressure, s.pore, physicalTime);
+        if (!(de > 0.0)) continue;
+        s.depth += de;
         if (s.depth >= h)
             mErode.push_back(s.cell);
         else
@@ -83,6 +104,15 @@ size_t JetErosion::advance(RockModel& rock, double physicalTime) {
         eroded += erodeByJet(rock, cells);
         for (const auto& [e, s] : gone) {
             const double rest = s.depth - h;
+            // Its pores are the rock's behind it: a live face neighbour's are at least as full.
+            if (s.pore > 0.0)
+                for (int f = 0; f < 6; ++f) {
+                    const Ijk nb{s.ijk.i + kFace[f][0], s.ijk.j + kFace[f][1], s.ijk.k + kFace[f][2]};
+                    const uint32_t n = liveAt(rock, nb);
+                    if (n == kNoIndex) continue;
+                    State& t = track(rock, n, nb);
+                    t.pore = std::max(t.pore, s.pore);
+                }
             for (int f = 0; f < 6; ++f) {
                 const Ijk out{s.ijk.i + kFace[f][0], s.ijk.j + kFace[f][1], s.ijk.k + kFace[f][2]};
                 if (liveAt(rock, out) != kNoIndex) continue; // not an exposed face
@@ -120,6 +150,11 @@ double JetErosion::depth(const Ijk& c) const {
     return it == mState.end() ? 0.0 : it->second.depth;
 }
 
+double JetErosion::pore(const Ijk& c) const {
+    const auto it = mState.find(ijkKey(c));
+    return it == mState.end() ? 0.0 : it->second.pore;
+}
+
 double JetErosion::pressure(const Ijk& c) const {
     const auto it = mState.find(ijkKey(c));
     return it == mState.end() ? 0.0 : it->second.pressure;
@@ -128,7 +163,7 @@ double JetErosion::pressure(const Ijk& c) const {
 std::vector<JetErosion::Tracked> JetErosion::trackedCells() const {
     std::vector<Tracked> out;
     out.reserve(mState.size());
-    for (const auto& [key, s] : mState) out.push_back({s.ijk, s.depth, s.pressure});
+    for (const auto& [key, s] : mState) out.push_back({s.ijk, s.depth, s.pressure, s.pore});
     return out;
 }
 

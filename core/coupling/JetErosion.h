@@ -14,6 +14,16 @@
 // exponential weight 1 - exp(-dt / filterTime), the filter does not depend on how the water's time
 // is cut into batches.
 //
+// Filled pores (poreFill = tau_f > 0, `rock.jet_pore_fill_ms`). The water tears grains out while it
+// is being driven into the pores, not once they are full: what drives the erosion is the wall
+// pressure above the pores' pressure p_f, which follows p^ on the physical clock,
+//     de/dt = K max(p^ - p_f - p_th, 0),    dp_f/dt = (p^ - p_f) / tau_f,
+// integrated in closed form over each step (erodedDepth(), filledPores()), so the depth does not
+// depend on how the time is cut. Water that stands on a cell stops eroding it after a few tau_f; a
+// jet that dwells long erodes a depth that no longer grows with the dwell. The pores of a cell that
+// erodes are those of the rock behind it: its live face neighbours take its p_f where theirs is
+// lower, so the depth does not restart at each cell (it does not depend on the cell's size).
+//
 // What the depth does. A cell with depth e has lost e / h of its strength factor (h the cell edge):
 // its Drucker-Prager cohesion and tensile strength scale with it (rock/Material.h), so the jet's kerf
 // weakens the rock beside and below it before it removes it. At e = h the cell erodes (erodeByJet(),
@@ -42,7 +52,17 @@ struct JetErosionLaw {
     double cap = 1e300;    ///< the most pressure p^ takes: the jet's stagnation pressure, Pa
     double filterTime = 0; ///< of the pressure filter, s of water time (0: none)
     bool weakening = true; ///< a cell keeps 1 - e / h of its strength factor (else all of it until it goes)
+    double poreFill = 0;   ///< tau_f, the pores' filling time, physical s (0: they stay dry)
 };
+
+/// The depth (m) the law erodes in `time` (physical s) at a constant filtered pressure `pressure`
+/// (Pa) over pores at `pore` (Pa) that fill towards it (see JetErosion): K times the integral of
+/// max(A exp(-t / tau_f) - p_th, 0), A = pressure - pore, in closed form; with tau_f = 0 the pores
+/// stay dry, K max(pressure - p_th, 0) time.
+double erodedDepth(const JetErosionLaw& law, double pressure, double pore, double time);
+/// The pores' pressure after `time` (physical s) at a constant filtered pressure: pressure - A
+/// exp(-time / tau_f) (0 with tau_f = 0).
+double filledPores(const JetErosionLaw& law, double pressure, double pore, double time);
 
 /// The fastest the kerf's bottom recedes on the water's clock, m/s: the law's largest rate,
 /// K (cap - p_th), times the physical time in one unit of water time, speedUp / couplingRate. The
@@ -78,10 +98,12 @@ class JetErosion {
     double depth(const Ijk& c) const;
     double pressure(const Ijk& c) const;
     size_t tracked() const { return mState.size(); }
-    /// A tracked cell: its voxel coordinates, eroded depth (m) and filtered pressure (Pa).
+    /// The pores' pressure p_f of the cell at `c` (0 when untracked), Pa.
+    double pore(const Ijk& c) const;
+    /// A tracked cell: its voxel coordinates, eroded depth (m), filtered pressure and pores' pressure (Pa).
     struct Tracked {
         Ijk ijk;
-        double depth, pressure;
+        double depth, pressure, pore;
     };
     /// Every tracked cell, in the order of their keys.
     std::vector<Tracked> trackedCells() const;
@@ -96,6 +118,7 @@ class JetErosion {
         uint32_t cell = 0;   ///< flat index in the current numbering
         Ijk ijk{};           ///< voxel coordinates
         double pressure = 0; ///< p^, Pa
+        double pore = 0;     ///< p_f, Pa
         double depth = 0;    ///< e, m
         float strength = 1;  ///< the cell's strength factor before the jet touched it
     };

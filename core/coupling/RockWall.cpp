@@ -83,8 +83,14 @@ std::vector<uint8_t> nearDead(const std::vector<uint8_t>& live, const std::array
 } // namespace
 
 void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallParticles& wall) {
+    // What the cap holds goes to the same cells in the new wall (the rock may have been renumbered
+    // since loads(), so by their voxel coordinates).
+    std::unordered_map<uint64_t, std::array<double, 3>> held;
+    for (const auto& [key, j] : mHeld) held.emplace(key, j);
+    mHeld.clear();
     wall.clear();
     mCells.clear();
+    mFaces.clear();
     mOffset.clear();
     mSlot.clear();
     const double h = rock.dynamics.voxelSize;
@@ -215,10 +221,30 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
                         v[1], v[2]);
         }
         mCells.push_back(e);
+        uint8_t faces = 0;
+        for (int f = 0; f < 6; ++f) {
+            Ijk nb = c;
+            (f < 2 ? nb.i : f < 4 ? nb.j : nb.k) += f % 2 ? 1 : -1;
+            faces += uint8_t(!live(nb));
+        }
+        mFaces.push_back(faces);
     }
     mImpulse.assign(mCells.size(), {0.0, 0.0, 0.0});
+    for (size_t k = 0; k < mCells.size() && !held.empty(); ++k) {
+        const auto it = held.find(ijkKey(rock.topology.cellIjk[mCells[k]]));
+        if (it == held.end()) continue;
+        mImpulse[k] = it->second;
+        held.erase(it);
+    }
+    for (const auto& [key, j] : held) mWithheld += std::sqrt(j[0] * j[0] + j[1] * j[1] + j[2] * j[2]);
     mPressureTime.assign(mTrackPressure ? mCells.size() : 0, 0.0);
     mWetTime.assign(mTrackPressure ? mCells.size() : 0, 0.0);
+}
+
+double RockWall::held() const {
+    double sum = 0;
+    for (const auto& j : mImpulse) sum += std::sqrt(j[0] * j[0] + j[1] * j[1] + j[2] * j[2]);
+    return sum;
 }
 
 bool RockWall::intact(const RockModel& rock) const {
@@ -296,9 +322,27 @@ std::array<double, 3> RockWall::loads(const RockModel& rock, double duration, st
     // table over the nodes that is all kNone between calls.
     constexpr uint32_t kNone = ~uint32_t(0);
     if (mNodeSlot.size() < rock.numNodes) mNodeSlot.assign(rock.numNodes, kNone);
+    mHeld.clear();
+    const double face = rock.dynamics.voxelSize * rock.dynamics.voxelSize;
     for (size_t k = 0; k < mCells.size(); ++k) {
-        const double f[3] = {mImpulse[k][0] / duration, mImpulse[k][1] / duration, mImpulse[k][2] / duration};
+        double f[3] = {mImpulse[k][0] / duration, mImpulse[k][1] / duration, mImpulse[k][2] / duration};
         if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) continue;
+        std::array<double, 3> keep{0.0, 0.0, 0.0};
+        if (mCap > 0.0) {
+            const double most = mCap * face * std::max(1, int(mFaces[k]));
+            const double size = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+            if (size > most) {
+                const double scale = most / size;
+                for (int c = 0; c < 3; ++c) {
+                    keep[size_t(c)] = mImpulse[k][size_t(c)] * (1.0 - scale);
+                    f[c] *= scale;
+                }
+                mHeld.push_back({ijkKey(rock.topology.cellIjk[mCells[k]]), keep});
+                ++mCappedLoads;
+            }
+        }
+        ++mCellLoads;
+        mDelivered += std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) * duration;
         for (int a = 0; a < 8; ++a) {
             const uint32_t n = rock.topology.cellNodes[8 * size_t(mCells[k]) + size_t(a)];
             uint32_t& slot = mNodeSlot[n];
@@ -309,7 +353,7 @@ std::array<double, 3> RockWall::loads(const RockModel& rock, double duration, st
             for (int c = 0; c < 3; ++c) out[slot].f[c] += 0.125 * f[c];
         }
         for (int c = 0; c < 3; ++c) total[size_t(c)] += f[c];
-        mImpulse[k] = {0.0, 0.0, 0.0};
+        mImpulse[k] = keep;
     }
     for (const NodeLoad& l : out) mNodeSlot[l.node] = kNone;
     return total;

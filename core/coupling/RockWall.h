@@ -57,11 +57,33 @@ class RockWall {
     /// Whether accumulate() also gathers the water's pressure on each cell (for the pore pressure,
     /// coupling/PorePressure.h); off by default. Set it before the first rebuild(), which sizes it.
     void trackPressure(bool on) { mTrackPressure = on; }
+    /// The most pressure the water's load puts on a cell, Pa (a cut: the jet's stagnation pressure;
+    /// unbounded by default). The force on a cell is then at most this times its exposed area,
+    /// h^2 per face with no live neighbour (at least one face's). The impulse above that is held in
+    /// the cell's account and delivered by the next loads(), and a rebuild() keeps it by the cell's
+    /// voxel coordinates; what a cell holds when it leaves the wall is counted in withheld(). Why:
+    /// the SPH water's impacts reach ten to twenty times the stagnation pressure on a cell (the
+    /// weakly compressible water's hammer, particle by particle); a continuous jet puts at most
+    /// its stagnation pressure on the rock as a continuum, and the grain-scale work of its
+    /// transients is the erosion law's (coupling/JetErosion.h, docs/decisions/jet-load-cap.md).
+    void setLoadCap(double pressure) { mCap = pressure; }
+    double loadCap() const { return mCap; }
+    /// The impulse held back by the cap that never reached the rock (its cell left the wall), N s.
+    double withheld() const { return mWithheld; }
+    /// The impulse held back by the cap now, to be delivered, N s.
+    double held() const;
+    /// Over all loads(): the impulse delivered to the rock (the cells' |force| times the duration),
+    /// N s; the loads of a cell, and those at the cap.
+    double delivered() const { return mDelivered; }
+    size_t cellLoads() const { return mCellLoads; }
+    size_t cappedLoads() const { return mCappedLoads; }
+
     /// Adds the wall particles' forces (N) times dt (s) to the impulse per cell (and, tracking the
     /// pressure, the positive pressures of its wall particles in the water's reach times dt).
     void accumulate(const sph::WcsphFluid& fluid, double dt);
-    /// The mean force over `duration` (s) of what accumulate() gathered, as node loads (N) on the
-    /// cells' nodes; clears the impulses. Returns the total force, N. With `wet` (and the pressure
+    /// The mean force over `duration` (s) of what accumulate() gathered (and what the cap held
+    /// before), as node loads (N) on the cells' nodes, each cell's at most the cap allows; clears the
+    /// impulses but what the cap holds. Returns the total force, N. With `wet` (and the pressure
     /// tracked), also the cells the water touched and the mean pressure of the water on them (the
     /// time mean over their wall particles while those had water in reach), Pa.
     std::array<double, 3> loads(const RockModel& rock, double duration, std::vector<NodeLoad>& out,
@@ -76,6 +98,13 @@ class RockWall {
     std::vector<std::array<double, 3>> mOffset;  ///< of each wall particle from its cell's origin, m
     std::vector<uint32_t> mSlot;                 ///< of each wall particle: its cell in mCells
     std::vector<std::array<double, 3>> mImpulse; ///< per entry of mCells, N s
+    std::vector<uint8_t> mFaces;                 ///< per entry of mCells: its faces with no live neighbour
+    double mCap = 0;                             ///< the load cap, Pa (0: none)
+    double mWithheld = 0;                        ///< see withheld(), N s
+    double mDelivered = 0;                       ///< see delivered(), N s
+    size_t mCellLoads = 0, mCappedLoads = 0;
+    /// What the cap held at the last loads(), by the cell's ijkKey(): a rebuild() hands it on.
+    std::vector<std::pair<uint64_t, std::array<double, 3>>> mHeld;
     bool mTrackPressure = false;
     std::vector<double> mPressureTime, mWetTime; ///< per entry of mCells: sum of p dt (Pa s), of dt (s)
     std::vector<uint32_t> mWatched;              ///< the live cells the last rebuild read

@@ -94,6 +94,9 @@ std::vector<ParamSpec> buildTable() {
         real("rock.jet_erosion_rate", "mm/s/MPa", mm / MPa, 0.0, 1.0e4, incl, M(rock.jetErosionRate),
              "how fast the jet's water erodes an exposed cell per MPa of wall pressure above "
              "rock.jet_threshold_MPa, on the physical clock; 0: no surface erosion"),
+        real("rock.jet_pore_fill_ms", "ms", 1e-3, 0.0, 1.0e6, incl, M(rock.jetPoreFill),
+             "the physical time the pores behind a wetted cell take to fill (the jet erodes by the wall "
+             "pressure above the pores', so water that stands on a cell stops eroding it); 0: they stay dry"),
         boolean("rock.jet_weakening", M(rock.jetWeakening),
                 "a cell the jet has eroded into keeps 1 - depth / cell edge of its strength factor (off: it "
                 "keeps its strength until it goes)"),
@@ -200,6 +203,12 @@ std::vector<ParamSpec> buildTable() {
              "water time per rock time: 1 runs both on one clock, less runs the water slower"),
         boolean("jet.pore_pressure", M(jet.porePressure),
                 "water in the cracked cells it wets pushes them apart (Biot, damage as coefficient)"),
+        boolean("jet.load_cap", M(jet.loadCap),
+                "the water loads a rock cell with at most the jet's stagnation pressure; the impulse above "
+                "it is delivered later (coupling/RockWall.h)"),
+        choice("jet.carry", {"jet", "all"}, M(jet.carry),
+               "below coupling rate 1, the water carried with the pick for the rest of each step: the free "
+               "jet only, or all of it"),
         real("jet.inclination_deg", "deg", 1.0, -1.0, 90.0, incl, M(jet.inclination),
              "jet axis angle from the vertical; -1 takes the mode preset"),
 

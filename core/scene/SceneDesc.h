@@ -41,6 +41,9 @@ struct RockDesc {
     /// passes jetThreshold, on the physical clock. Chosen, not fitted: docs/decisions/jet-erosion-clock.md.
     double jetThreshold = 10.0e6;   ///< Pa
     double jetErosionRate = 0.8e-9; ///< m/s per Pa (0.8 mm/s per MPa; 0: off)
+    /// The time the pores behind an exposed cell take to fill with the water on it, physical s: the
+    /// erosion is driven by the wall pressure above the pores' (0: the pores stay dry).
+    double jetPoreFill = 0.1;
     /// A cell the jet has eroded into keeps 1 - e / h of its strength factor (off: it keeps its strength
     /// until it goes).
     bool jetWeakening = true;
@@ -126,6 +129,13 @@ struct JetDesc {
     /// Water in the cracked cells it wets adds its pressure to their effective stress
     /// (docs/theory.md §2.5, coupling/PorePressure.h); off by default.
     bool porePressure = false;
+    /// The water's load on a rock cell is at most the jet's stagnation pressure over its exposed
+    /// faces; what the water gives above that is held and delivered later (coupling/RockWall.h).
+    bool loadCap = true;
+    /// Below coupling rate 1, the water carried along with the pick for the rest of each step: "jet"
+    /// the free jet only (water moving along the jet's axis at most of its speed, relative to the
+    /// pick), "all" every particle (coupling/JetCut.h).
+    std::string carry = "jet";
 };
 
 /// A laboratory specimen test on the voxel rock (the rock-only scene type).

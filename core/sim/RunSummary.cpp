@@ -37,6 +37,16 @@ std::array<double, 3> meanOver(const std::vector<ForceSample>& history,
     return m;
 }
 
+LoadCapRecord loadCapRecord(const RockWall& wall) {
+    LoadCapRecord r;
+    r.cap = wall.loadCap();
+    r.delivered = wall.delivered();
+    r.lost = wall.withheld() + wall.held();
+    r.cellLoads = wall.cellLoads();
+    r.capped = wall.cappedLoads();
+    return r;
+}
+
 JetRecord jetRecord(const SceneDesc& scene, const JetCut& jet, const std::vector<ForceSample>& history,
                     double from, double to) {
     const JetLayout& L = jet.layout();
@@ -74,6 +84,7 @@ JetRecord jetRecord(const SceneDesc& scene, const JetCut& jet, const std::vector
     r.erosionBedSpeed = bedSpeedOnWaterClock(r.erosionLaw, scene.pick.speedUp, scene.jet.couplingRate);
     r.erosionPressureMax = jet.erosion().pressureMax();
     r.erosionPartialVolume = jet.erosion().partialVolume(scene.rock.voxelSize);
+    r.loadCap = loadCapRecord(jet.rockWall());
     r.speed = L.speed;
     r.exitSpeedMean = jet.meanExitSpeed();
     r.exitFromTip = L.exit;
@@ -231,6 +242,7 @@ RunSummary summarizeKerf(const SceneDesc& scene, const KerfSimulation& kerf, dou
     k.pressureMax = kerf.jet().erosion().pressureMax();
     k.partialVolume = kerf.jet().erosion().partialVolume(scene.rock.voxelSize);
     k.bedSpeed = bedSpeedOnWaterClock(k.law, scene.pick.speedUp, scene.jet.couplingRate);
+    k.loadCap = loadCapRecord(kerf.jet().rockWall());
     k.physicalSpeed = scene.pick.speed;
     k.speedUp = scene.pick.speedUp;
     k.travel = kerf.travel();

@@ -37,6 +37,14 @@ struct StressRange {
     double maxCompressive = 0, maxTensile = 0;
 };
 
+/// The cap on the water's load on a rock cell (coupling/RockWall.h; the summary's `jet.load_cap`).
+struct LoadCapRecord {
+    double cap = 0;       ///< Pa (0: off)
+    double delivered = 0; ///< the impulse the rock was given, N s
+    double lost = 0;      ///< held by the cap and never given (its cell left, or the run ended), N s
+    size_t cellLoads = 0, capped = 0; ///< a cell's loads, and those at the cap
+};
+
 /// The water of a cut (the summary's `jet`).
 struct JetRecord {
     double forceOnRockAlongJet = 0;                       ///< mean push along the jet's axis, N
@@ -59,9 +67,10 @@ struct JetRecord {
     JetErosionLaw erosionLaw;
     double erosionPressureMax = 0, erosionPartialVolume = 0; ///< Pa, m^3
     double erosionBedSpeed = 0;                              ///< bedSpeedOnWaterClock(), m/s
-    double speed = 0, exitSpeedMean = 0;                     ///< m/s
-    std::array<double, 3> exitFromTip{}, aimFromTip{};       ///< m
-    double particleSpacing = 0;                              ///< m
+    LoadCapRecord loadCap;
+    double speed = 0, exitSpeedMean = 0;               ///< m/s
+    std::array<double, 3> exitFromTip{}, aimFromTip{}; ///< m
+    double particleSpacing = 0;                        ///< m
 };
 
 /// A finished cut.
@@ -103,6 +112,7 @@ struct KerfRecord {
     double pressureMax = 0;   ///< the largest filtered pressure, Pa
     double partialVolume = 0; ///< eroded in cells not yet gone, m^3
     double bedSpeed = 0;      ///< bedSpeedOnWaterClock(), m/s
+    LoadCapRecord loadCap;
     double physicalSpeed = 0, speedUp = 0, travel = 0, physicalTime = 0; ///< m/s, -, m, s
     double voxelSize = 0, timeStep = 0;                                  ///< m, s
     size_t cells = 0;

@@ -108,13 +108,18 @@ std::vector<CheckResult> verifyJetKerf(const SceneDesc& base) {
                         "the pressure where the straight line of kerf depth against pressure (" +
                             std::to_string(ps.size()) + " pressures with a kerf, 10..60 MPa) meets zero"));
 
-    // 3. The traverse series at 60 MPa: d ln h / d ln v at high and low speeds.
+    // 3. The traverse series at 60 MPa: d ln h / d ln v at high and low speeds. The speed-up is
+    // the simulated speed over the physical one, and the coupling rate goes with it so that the
+    // physical time per water time stays the first clock's (3000): the kerf depends on that ratio
+    // (docs/decisions/jet-erosion-clock.md), and the series is not to mix it with the speed.
     const double speeds[] = {1.0 / 60.0, v2, 8.0 / 60.0, 16.0 / 60.0};
+    const double perWater = clocks[0].speedUp / clocks[0].coupling;
     double h[4];
     double w[4];
     for (int i = 0; i < 4; ++i) {
+        const double speedUp = simulated / speeds[i];
         const KerfRun r =
-            speeds[i] == v2 ? runs[0] : kerfRun(base, p60, speeds[i], simulated / speeds[i], 0.1);
+            speeds[i] == v2 ? runs[0] : kerfRun(base, p60, speeds[i], speedUp, speedUp / perWater);
         h[i] = r.depth;
         w[i] = r.width;
     }

@@ -565,6 +565,24 @@ void WcsphFluid::carry(const std::array<double, 3>& d, double wallTime) {
     moved(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), wallTime);
 }
 
+void WcsphFluid::carryJet(const std::array<double, 3>& d, double wallTime, const std::array<double, 3>& axis,
+                          const std::array<double, 3>& frame, double minSpeed) {
+    ParticleSet& p = mParticles;
+    const bool solid = bool(mSolid);
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < p.size(); ++i) {
+        const double along =
+            (p.vx[i] - frame[0]) * axis[0] + (p.vy[i] - frame[1]) * axis[1] + (p.vz[i] - frame[2]) * axis[2];
+        if (!(along >= minSpeed)) continue;
+        const double x = p.x[i] + d[0], y = p.y[i] + d[1], z = p.z[i] + d[2];
+        if (solid && mSolid(x, y, z)) continue;
+        p.x[i] = x;
+        p.y[i] = y;
+        p.z[i] = z;
+    }
+    moved(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), wallTime);
+}
+
 FluidTotals WcsphFluid::totals() const {
     const ParticleSet& p = mParticles;
     FluidTotals t;

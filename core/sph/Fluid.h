@@ -158,6 +158,10 @@ class WcsphFluid {
     /// into a solid from outside, which stay; then declares the move with the walls' motion over
     /// `wallTime` (s), as moved() does.
     void carry(const std::array<double, 3>& d, double wallTime);
+    /// carry() of only the particles whose velocity relative to `frame` (m/s) has at least
+    /// `minSpeed` (m/s) along the unit vector `axis`: a free jet leaving a nozzle fixed to that frame.
+    void carryJet(const std::array<double, 3>& d, double wallTime, const std::array<double, 3>& axis,
+                  const std::array<double, 3>& frame, double minSpeed);
 
     /// The wall particles that can meet the water until the next computeRates(): those within one
     /// support plus a margin of a water particle when the list was drawn. Wall forces are zero

@@ -157,3 +157,89 @@ TEST_CASE("jet erosion: the kerf's bottom recedes at K (cap - p_th) S / f on the
     CHECK(bedSpeedOnWaterClock(law(70e6, 0.8e-9, 60e6), 300.0, 0.1) == 0.0); // the cap below the threshold
     CHECK(bedSpeedOnWaterClock(law(10e6, 0.8e-9), 300.0, 0.1) == 0.0);       // no cap: no bound to give
 }
+
+namespace {
+/// Oracle: K times the integral over [0, T] of max(A exp(-t / tau) - p_th, 0), by the midpoint rule.
+double poreOracle(double K, double A, double pth, double tau, double T) {
+    const int n = 200000;
+    double sum = 0;
+    for (int i = 0; i < n; ++i) sum += std::max(A * std::exp(-(i + 0.5) * T / n / tau) - pth, 0.0);
+    return K * sum * T / n;
+}
+
+JetErosionLaw poreLaw(double threshold, double rate, double fill) {
+    JetErosionLaw l = law(threshold, rate);
+    l.poreFill = fill;
+    return l;
+}
+} // namespace
+
+TEST_CASE(
+    "jet erosion with filling pores: the drive is the pressure above the pores', however the time is cut",
+    "[coupling][jet-erosion]") {
+    const Ijk top{1, 1, -1};
+    const double p = 40e6, K = 1e-9, pth = 10e6, tau = 5e-3;
+    for (const double T : {2e-3, 1e-2}) { // inside and past t* = tau ln(p / p_th) = 6.9 ms
+        for (int pieces : {1, 7, 100}) {
+            auto rock = test::rockBlock(4, 4, 4, h);
+            JetErosion jet(poreLaw(pth, K, tau));
+            jet.sample(*rock, {{cellAt(*rock, top), p}}, 1e-6);
+            for (int i = 0; i < pieces; ++i) jet.advance(*rock, T / pieces);
+            CAPTURE(T, pieces);
+            CHECK(jet.depth(top) == Approx(poreOracle(K, p, pth, tau, T)).epsilon(1e-8));
+            CHECK(jet.pore(top) == Approx(p * -std::expm1(-T / tau)).epsilon(1e-12));
+        }
+    }
+    // Standing water: the pores fill and the depth stops at K tau (p - p_th (1 + ln(p / p_th))).
+    auto rock = test::rockBlock(4, 4, 4, h);
+    JetErosion jet(poreLaw(pth, K, tau));
+    jet.sample(*rock, {{cellAt(*rock, top), p}}, 1e-6);
+    jet.advance(*rock, 0.2);
+    const double full = K * tau * (p - pth * (1.0 + std::log(p / pth)));
+    CHECK(jet.depth(top) == Approx(full).epsilon(1e-12));
+    jet.advance(*rock, 1.0);
+    CHECK(jet.depth(top) == Approx(full).epsilon(1e-12));
+    // The water leaves: the filtered pressure falls to nothing, the pores drain, and water that comes
+    // back drives the erosion again.
+    jet.sample(*rock, {}, 1.0);
+    CHECK(jet.pressure(top) == 0.0);
+    jet.advance(*rock, tau);
+    CHECK(jet.pore(top) == Approx(p * std::exp(-1.0)).epsilon(1e-6));
+    jet.advance(*rock, 0.2);
+    CHECK(jet.pore(top) < 1e-9 * p);
+    jet.sample(*rock, {{cellAt(*rock, top), p}}, 1e-6);
+    jet.advance(*rock, 0.2);
+    CHECK(jet.depth(top) == Approx(2.0 * full).epsilon(1e-6));
+}
+
+TEST_CASE(
+    "jet erosion with filling pores: a cell that goes hands its pores on, so a standing jet's depth does "
+    "not depend on the cell size",
+    "[coupling][jet-erosion]") {
+    // A standing pressure on one column: the depth it erodes, the cells gone and the partial one,
+    // tends to the standing-water closed form at cells of 1 mm and of 0.5 mm alike.
+    const double p = 40e6, K = 1e-8, pth = 10e6, tau = 0.02;
+    const double full = K * tau * (p - pth * (1.0 + std::log(p / pth))); // 3.2 mm
+    for (const double edge : {1e-3, 0.5e-3}) {
+        const int n = int(std::lround(8e-3 / edge));
+        auto rock = test::rockBlock(3, 3, n, edge);
+        JetErosion jet(poreLaw(pth, K, tau));
+        const Ijk top{1, 1, -1};
+        jet.sample(*rock, {{cellAt(*rock, top), p}}, 1e-6);
+        int step = 0;
+        for (; step < 2000 && rock->erodedByJet == 0; ++step) jet.advance(*rock, 1e-4);
+        // The first cell gone: the cells beside it and below it took its pores.
+        REQUIRE(rock->erodedByJet == 1);
+        CHECK(jet.pore({0, 1, -1}) > 0.0);
+        CHECK(jet.pore({0, 1, -1}) == jet.pore({1, 1, -2}));
+        CHECK(jet.pore({1, 2, -1}) == jet.pore({1, 1, -2}));
+        for (; step < 2000; ++step) jet.advance(*rock, 1e-4);
+        double partial = 0;
+        for (const auto& c : jet.trackedCells())
+            if (c.ijk.i == 1 && c.ijk.j == 1) partial += c.depth;
+        const double depth = double(rock->erodedByJet) * edge + partial;
+        CAPTURE(edge, rock->erodedByJet);
+        REQUIRE(rock->erodedByJet >= 2);
+        CHECK(depth == Approx(full).epsilon(1e-6));
+    }
+}

@@ -236,3 +236,90 @@ TEST_CASE("a water column on a free block: what the water loses the rock gains",
         CHECK(std::abs(r.rockChange[a] - r.impulseToRock[a]) < 1e-8 * r.impulseScale);
     }
 }
+
+TEST_CASE("the load cap: a cell takes at most the cap over its exposed faces, and the rest later",
+          "[coupling][momentum]") {
+    // The column of the test above, at 300 m/s: its hammer on the block's top cells is far above a
+    // cap of 5 MPa, so the cap holds some of each cell's impulse and hands it on.
+    SceneDesc s;
+    const sph::FluidParams fp = fluidParamsFromScene(s.water);
+    sph::WcsphFluid fluid(fp);
+    const double h = 1e-3, cap = 5e6, dt = 5e-9;
+    auto rock = test::rockBlock(4, 4, 2, h);
+    const Box region{{-1, -1, -1}, {1, 1, 1}};
+    RockWall rw(fp.spacing, fluid.kernel().support());
+    rw.setLoadCap(cap);
+    rw.rebuild(*rock, region, fluid.wall());
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            for (int k = 0; k < 4; ++k)
+                fluid.particles().append(1.5e-3 + i * 0.2e-3, 1.5e-3 + j * 0.2e-3, (k + 0.6) * 0.2e-3, 0, 0,
+                                         -300.0, 1000.0 * (1.0 + 0.05 * (k == 0)), 0.0);
+    fluid.computeRates();
+    double fz = 0;
+    for (double f : fluid.wallForceZ()) fz += f;
+    REQUIRE(-fz > 4 * cap * h * h); // more than the cap allows any one cell
+    rw.accumulate(fluid, dt);
+
+    // Oracle: per cell, the force of its wall particles and its faces with no live neighbour.
+    std::map<uint32_t, std::array<double, 3>> force;
+    for (size_t p = 0; p < fluid.wall().size(); ++p) {
+        auto& f = force[fluid.wall().owner[p]];
+        f[0] += fluid.wallForceX()[p];
+        f[1] += fluid.wallForceY()[p];
+        f[2] += fluid.wallForceZ()[p];
+    }
+    const auto exposed = [&](uint32_t e) {
+        const Ijk c = rock->topology.cellIjk[e];
+        int n = 0;
+        for (int a = 0; a < 3; ++a)
+            for (int sgn = -1; sgn <= 1; sgn += 2) {
+                Ijk nb = c;
+                (a == 0 ? nb.i : a == 1 ? nb.j : nb.k) += sgn;
+                n += !liveCell(*rock, nb);
+            }
+        return std::max(1, n);
+    };
+    double expectHeld = 0, expectDelivered = 0;
+    for (const auto& [e, f] : force) {
+        const double size = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        const double most = cap * h * h * exposed(e);
+        expectDelivered += std::min(size, most) * (f[2] / std::max(size, 1e-300));
+        expectHeld += std::max(0.0, size - most) * dt;
+    }
+    REQUIRE(expectHeld > 0.0);
+
+    std::vector<NodeLoad> loads;
+    double delivered = rw.loads(*rock, dt, loads)[2];
+    CHECK(delivered == Approx(expectDelivered).epsilon(1e-9));
+    CHECK(rw.held() == Approx(expectHeld).epsilon(1e-9));
+    // No cell's load is above the cap: a node's load is an eighth of each of its cells'.
+    for (const auto& l : loads) CHECK(std::abs(l.f[2]) <= 8 * 0.125 * cap * h * h * 3 * (1 + 1e-12));
+
+    // A rebuild of the same wall keeps what is held; later batches without water deliver it, at
+    // most the cap each, until the impulse the water gave is all the rock's.
+    rw.rebuild(*rock, region, fluid.wall());
+    CHECK(rw.held() == Approx(expectHeld).epsilon(1e-12));
+    double impulse = delivered * dt;
+    for (int batch = 0; batch < 1000 && rw.held() > 0.0; ++batch) {
+        const double f = rw.loads(*rock, dt, loads)[2];
+        CHECK(std::abs(f) <= 32 * cap * h * h * 3 * (1 + 1e-12));
+        impulse += f * dt;
+    }
+    CHECK(rw.held() == 0.0);
+    CHECK(impulse == Approx(fz * dt).epsilon(1e-9));
+    CHECK(rw.withheld() == 0.0);
+
+    // What a cell holds when it leaves the wall is counted as withheld, to the last bit.
+    fluid.computeRates();
+    rw.accumulate(fluid, dt);
+    rw.loads(*rock, dt, loads);
+    const double before = rw.held();
+    REQUIRE(before > 0.0);
+    const uint32_t gone = rock->index->cellIndex({2, 2, -1});
+    REQUIRE(gone != kNoIndex);
+    rock->status[gone] = uint8_t(CellStatus::Eroded);
+    rw.rebuild(*rock, region, fluid.wall());
+    CHECK(rw.withheld() > 0.0);
+    CHECK(rw.held() + rw.withheld() == Approx(before).epsilon(1e-12));
+}

@@ -303,7 +303,7 @@ TEST_CASE("a kerf's run folder: the profile, the history and the summary's kerf 
         CHECK(fs::exists(out / f));
     CHECK(headerOf(out / "kerf_profile.csv") == "y_mm,depth_mm");
     CHECK(headerOf(out / "kerf_history.csv") == "travel_mm,axis_depth_mm,bottom_pressure_MPa");
-    CHECK(headerOf(out / "kerf_cells.csv") == "x_mm,y_mm,z_mm,eroded_depth_mm,pressure_MPa");
+    CHECK(headerOf(out / "kerf_cells.csv") == "x_mm,y_mm,z_mm,eroded_depth_mm,pressure_MPa,pore_MPa");
     std::ifstream in(out / "summary.json");
     const auto summary = nlohmann::json::parse(in);
     CHECK(summary["status"] == "completed");

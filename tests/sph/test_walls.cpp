@@ -352,3 +352,29 @@ TEST_CASE("a stop takes the normal motion into the solid as heat, not as interna
         CHECK(after.energy[i] == Approx(before.energy[i] + de[i] * dt).epsilon(1e-14).margin(1e-9));
     }
 }
+
+TEST_CASE(
+    "carrying the free jet: only the water moving along the axis fast enough moves, and none into a solid",
+    "[sph][walls]") {
+    SceneDesc s;
+    WcsphFluid fluid(fluidParamsFromScene(s.water));
+    // The jet along -z from a frame moving at 10 m/s along x; a solid below z = 0.
+    const std::array<double, 3> axis{0.0, 0.0, -1.0}, frame{10.0, 0.0, 0.0}, d{1e-4, 0.0, 0.0};
+    fluid.setSolid([](double, double, double z) { return z < 0.0; });
+    auto& p = fluid.particles();
+    p.append(0.0, 0.0, 2e-3, 10.0, 0.0, -300.0, 1000.0, 0.0); // the free jet: carried
+    p.append(0.0, 0.0, 1e-3, 10.0, 0.0, -79.0, 1000.0, 0.0);  // slowed below 0.8 x 100 m/s: stays
+    p.append(0.0, 0.0, 1e-3, -200.0, 0.0, 0.0, 1000.0, 0.0);  // deflected along the rock: stays
+    p.append(0.0, 0.0, 1e-3, 0.0, 0.0, -90.0, 1000.0,
+             0.0); // -90 along the axis, 10 m/s behind the frame: carried
+    p.append(-0.5e-4, 0.0, -1e-9, 10.0, 0.0, -300.0, 1000.0,
+             0.0); // fast, but the move ends in the solid: stays
+    const std::vector<double> x0(p.x.begin(), p.x.begin() + 5), z0(p.z.begin(), p.z.begin() + 5);
+    fluid.carryJet(d, 0.0, axis, frame, 80.0);
+    CHECK(p.x[0] == x0[0] + d[0]);
+    CHECK(p.x[1] == x0[1]);
+    CHECK(p.x[2] == x0[2]);
+    CHECK(p.x[3] == x0[3] + d[0]);
+    CHECK(p.x[4] == x0[4]);
+    for (size_t i = 0; i < 5; ++i) CHECK(p.z[i] == z0[i]); // the carry is along x only
+}
