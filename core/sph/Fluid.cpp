@@ -552,17 +552,7 @@ void WcsphFluid::advance(double dt) {
 }
 
 void WcsphFluid::carry(const std::array<double, 3>& d, double wallTime) {
-    ParticleSet& p = mParticles;
-    const bool solid = bool(mSolid);
-#pragma omp parallel for schedule(static)
-    for (size_t i = 0; i < p.size(); ++i) {
-        const double x = p.x[i] + d[0], y = p.y[i] + d[1], z = p.z[i] + d[2];
-        if (solid && mSolid(x, y, z)) continue;
-        p.x[i] = x;
-        p.y[i] = y;
-        p.z[i] = z;
-    }
-    moved(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), wallTime);
+    carryJet(d, wallTime, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, -std::numeric_limits<double>::infinity());
 }
 
 void WcsphFluid::carryJet(const std::array<double, 3>& d, double wallTime, const std::array<double, 3>& axis,

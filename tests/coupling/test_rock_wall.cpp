@@ -35,6 +35,16 @@ size_t pointsWithinReach(int nx, int ny, int nz, double h, double dx, double rea
     return count;
 }
 
+/// A 6 x 6 x 4 column of water over the middle of a 4 x 4 block of 1 mm cells (top at z = 0), coming
+/// down at `speed` (m/s), its lowest layer compressed by `squeeze`.
+void appendColumn(sph::WcsphFluid& fluid, double speed, double squeeze) {
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            for (int k = 0; k < 4; ++k)
+                fluid.particles().append(1.5e-3 + i * 0.2e-3, 1.5e-3 + j * 0.2e-3, (k + 0.6) * 0.2e-3, 0, 0,
+                                         -speed, 1000.0 * (1.0 + squeeze * (k == 0)), 0.0);
+}
+
 /// Distance of a point inside the block from its outer faces.
 double toBlockFaces(double x, double y, double z, double lx, double ly, double lz) {
     return std::min({x, lx - x, y, ly - y, -z, z + lz});
@@ -202,11 +212,7 @@ TEST_CASE("the water's force goes to the cells' nodes in equal parts and adds up
     auto rock = test::rockBlock(4, 4, 2, 1e-3);
     RockWall rw(fp.spacing, fluid.kernel().support());
     rw.rebuild(*rock, {{-1, -1, -1}, {1, 1, 1}}, fluid.wall());
-    for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j)
-            for (int k = 0; k < 4; ++k)
-                fluid.particles().append(1.5e-3 + i * 0.2e-3, 1.5e-3 + j * 0.2e-3, (k + 0.6) * 0.2e-3, 0, 0,
-                                         -100.0, 1000.0 * (1.0 + 0.01 * (k == 0)), 0.0);
+    appendColumn(fluid, 100.0, 0.01);
     fluid.computeRates();
     double fz = 0;
     for (double f : fluid.wallForceZ()) fz += f;
@@ -250,11 +256,7 @@ TEST_CASE("the load cap: a cell takes at most the cap over its exposed faces, an
     RockWall rw(fp.spacing, fluid.kernel().support());
     rw.setLoadCap(cap);
     rw.rebuild(*rock, region, fluid.wall());
-    for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j)
-            for (int k = 0; k < 4; ++k)
-                fluid.particles().append(1.5e-3 + i * 0.2e-3, 1.5e-3 + j * 0.2e-3, (k + 0.6) * 0.2e-3, 0, 0,
-                                         -300.0, 1000.0 * (1.0 + 0.05 * (k == 0)), 0.0);
+    appendColumn(fluid, 300.0, 0.05);
     fluid.computeRates();
     double fz = 0;
     for (double f : fluid.wallForceZ()) fz += f;
