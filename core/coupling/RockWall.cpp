@@ -231,9 +231,11 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
     }
     mImpulse.assign(mCells.size(), {0.0, 0.0, 0.0});
     for (size_t k = 0; k < mCells.size() && !held.empty(); ++k) {
-        const auto it = held.find(ijkKey(rock.topology.cellIjk[mCells[k]]));
+        const uint64_t key = ijkKey(rock.topology.cellIjk[mCells[k]]);
+        const auto it = held.find(key);
         if (it == held.end()) continue;
         mImpulse[k] = it->second;
+        mHeld.push_back({key, it->second}); // a rebuild before the next loads() hands it on again
         held.erase(it);
     }
     for (const auto& [key, j] : held) mWithheld += std::sqrt(j[0] * j[0] + j[1] * j[1] + j[2] * j[2]);

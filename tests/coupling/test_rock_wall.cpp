@@ -302,6 +302,8 @@ TEST_CASE("the load cap: a cell takes at most the cap over its exposed faces, an
     // most the cap each, until the impulse the water gave is all the rock's.
     rw.rebuild(*rock, region, fluid.wall());
     CHECK(rw.held() == Approx(expectHeld).epsilon(1e-12));
+    rw.rebuild(*rock, region, fluid.wall()); // twice before a loads(): still held
+    CHECK(rw.held() == Approx(expectHeld).epsilon(1e-12));
     double impulse = delivered * dt;
     for (int batch = 0; batch < 1000 && rw.held() > 0.0; ++batch) {
         const double f = rw.loads(*rock, dt, loads)[2];
