@@ -29,8 +29,8 @@ std::vector<VerificationCase> verificationCases() {
          "speed-ups 30, 100, 300 and coupling rates 0.05, 0.1, 0.2 within +-10 % of their mean; depth "
          "linear in the pressure above the threshold (10..60 MPa), its intercept within 10 MPa of "
          "rock.jet_threshold_MPa; d ln h / d ln v at 8..16 m/min within -1 +- 0.25 and flatter by 0.1..1 at "
-         "1..2 "
-         "m/min; width 1.5..3 jet diameters, at 1 m/min at most 1.25 times that at 16 (about ten minutes)"},
+         "1..2 m/min, at 300 units of physical time per unit of water time; width 1.5..3 jet diameters, at "
+         "1 m/min at most 1.25 times that at 16 (about twenty minutes)"},
         {"pick-evans", "pick alone at d = 5..20 mm: mean peak force in the Evans / Goktan & Gunes band, "
                        "depth exponent 1..2.2, specific energy 3..25 MJ/m^3 (about half an hour)"},
         {"chips", "pick alone at d = 5, 10, 20 mm (fast, 8 d of travel): chip spacing from the releases "

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -108,18 +109,17 @@ std::vector<CheckResult> verifyJetKerf(const SceneDesc& base) {
                         "the pressure where the straight line of kerf depth against pressure (" +
                             std::to_string(ps.size()) + " pressures with a kerf, 10..60 MPa) meets zero"));
 
-    // 3. The traverse series at 60 MPa: d ln h / d ln v at high and low speeds. The speed-up is
-    // the simulated speed over the physical one, and the coupling rate goes with it so that the
-    // physical time per water time stays the first clock's (3000): the kerf depends on that ratio
-    // (docs/decisions/jet-erosion-clock.md), and the series is not to mix it with the speed.
+    // 3. The traverse series at 60 MPa: d ln h / d ln v at high and low speeds, at one physical time
+    // per water time, 300, where the kerf is the same across speed-ups (the series is not to mix the
+    // speed with that ratio, on which the kerf depends: docs/decisions/jet-erosion-clock.md). The
+    // speed-up is the simulated speed over the physical one, at most 300 (a coupling rate of 1).
     const double speeds[] = {1.0 / 60.0, v2, 8.0 / 60.0, 16.0 / 60.0};
-    const double perWater = clocks[0].speedUp / clocks[0].coupling;
+    constexpr double perWater = 300.0;
     double h[4];
     double w[4];
     for (int i = 0; i < 4; ++i) {
-        const double speedUp = simulated / speeds[i];
-        const KerfRun r =
-            speeds[i] == v2 ? runs[0] : kerfRun(base, p60, speeds[i], speedUp, speedUp / perWater);
+        const double speedUp = std::min(perWater, simulated / speeds[i]);
+        const KerfRun r = kerfRun(base, p60, speeds[i], speedUp, speedUp / perWater);
         h[i] = r.depth;
         w[i] = r.width;
     }
@@ -139,9 +139,9 @@ std::vector<CheckResult> verifyJetKerf(const SceneDesc& base) {
     const double diameter = 2.0 * base.jet.radius;
     out.push_back(within("jet-kerf.width_diameters", runs[0].width / diameter, 1.5, 3.0, "-",
                          "kerf width at 60 MPa, 2 m/min over the jet's diameter"));
-    out.push_back(
-        within("jet-kerf.width_dwell", w[3] > 0 ? w[0] / w[3] : 0.0, 0.0, 1.25, "-",
-               "kerf width at 1 m/min (" + mm(w[0]) + " mm) over that at 16 m/min (" + mm(w[3]) + " mm)"));
+    out.push_back(within(
+        "jet-kerf.width_dwell", w[3] > 0 ? w[0] / w[3] : std::numeric_limits<double>::infinity(), 0.0, 1.25,
+        "-", "kerf width at 1 m/min (" + mm(w[0]) + " mm) over that at 16 m/min (" + mm(w[3]) + " mm)"));
     return out;
 }
 
