@@ -69,10 +69,11 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     mPick = scene.type != "kerf";
     mPore = scene.jet.porePressure;
     mWall.trackPressure(mPore || mErosion.enabled());
-    // The water in a crack stands at most at the jet's stagnation pressure (coupling/PorePressure.h).
-    mPorePressure.setCap(0.5 * scene.water.density * mLayout.speed * mLayout.speed);
-    // Nor does the jet's load on a cell go above it (coupling/RockWall.h).
-    if (scene.jet.loadCap) mWall.setLoadCap(0.5 * scene.water.density * mLayout.speed * mLayout.speed);
+    // The water in a crack stands at most at the jet's stagnation pressure, the erosion law's cap
+    // (coupling/PorePressure.h), and the jet's load on a cell goes no higher (coupling/RockWall.h).
+    mPorePressure.setCap(mErosion.law().cap);
+    if (scene.jet.loadCap) mWall.setLoadCap(mErosion.law().cap);
+    mCarryAll = scene.jet.carry == "all";
     sph::NozzleDesc nd;
     nd.exit = plus(tip, mLayout.exit);
     nd.axis = mLayout.direction;
@@ -366,7 +367,7 @@ void JetCut::carryWithPick(double rockDt, const Vec3& pickVelocity) {
     // placed once per water batch: it moves f dt |v|, a micrometre, during a step). Water
     // the carry would push into the rock stays at the rock.
     const std::array<double, 3> d{pickVelocity[0] * carry, pickVelocity[1] * carry, pickVelocity[2] * carry};
-    if (mScene.jet.carry == "all")
+    if (mCarryAll)
         mFluid->carry(d, rockDt);
     else // the free jet only: water that has met a wall is the rock's, in the rock's frame
         mFluid->carryJet(d, rockDt, mLayout.direction, pickVelocity, kFreeJet * mNozzle->speed());

@@ -192,8 +192,9 @@ class JetCut {
     std::unique_ptr<sph::Nozzle> mNozzle;
     RockWall mWall;
     PickWall mPickWall;
-    bool mPore = false; ///< jet.pore_pressure
-    bool mPick = true;  ///< false in a "kerf" scene: the jet alone, mPickWall the default (no pick)
+    bool mPore = false;     ///< jet.pore_pressure
+    bool mPick = true;      ///< false in a "kerf" scene: the jet alone, mPickWall the default (no pick)
+    bool mCarryAll = false; ///< jet.carry = "all": every particle is carried, not the free jet alone
     PorePressure mPorePressure;
     JetErosion mErosion;       ///< the jet's surface erosion on the physical clock
     std::vector<WetCell> mWet; ///< scratch: the wetted cells of a water batch
