@@ -10,17 +10,23 @@
 namespace jetpick {
 namespace {
 
-/// The block's extent in cells, [lo, hi): x from 4 R before the start to 4 R past the travel, y within
-/// 5 R of the axis, z from 8 R down to the surface (R the jet's radius).
+/// The block's extent in cells, [lo, hi): it holds the water's region (jetWaterRegion()) at every
+/// point of the travel and a cell beyond it on every side but the top, and at least x from 4 R before
+/// the start to 4 R past the travel, y within 5 R of the axis, z from 8 R down to the surface (R the
+/// jet's radius). The block's faces stand for rock that goes on: the water must leave its region
+/// over the rock's surface, not fall from the block's edge and load its side faces.
 struct KerfBlock {
     int iLo, iHi, jLo, jHi, kLo;
 };
 
 KerfBlock kerfBlock(const SceneDesc& s) {
     const double h = s.rock.voxelSize, R = s.jet.radius;
-    const int margin = int(std::ceil(4.0 * R / h)), side = int(std::ceil(5.0 * R / h));
-    const int depth = int(std::ceil(8.0 * R / h));
-    return {-margin, int(std::ceil(s.pick.travel / h)) + margin, -side, side, -depth};
+    const Box region = jetWaterRegion(jetLayout(s), 0.0);
+    const auto cellsTo = [h](double reach) { return int(std::ceil(reach / h)) + 1; };
+    return {-cellsTo(std::max(4.0 * R, -region.lo[0])),
+            int(std::ceil(s.pick.travel / h)) + cellsTo(std::max(4.0 * R, region.hi[0])),
+            -cellsTo(std::max(5.0 * R, -region.lo[1])), cellsTo(std::max(5.0 * R, region.hi[1])),
+            -cellsTo(std::max(8.0 * R, -region.lo[2]))};
 }
 
 } // namespace

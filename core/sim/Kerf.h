@@ -5,9 +5,12 @@
 // rate) traverses a block of the scene's rock along x at the physical speed `pick.speed_m_per_min`
 // times `pick.speed_up`, for `pick.travel_mm`, with no pick. Its water is coupling/JetCut.h's with the
 // carrier point on the virgin surface; its surface erosion, coupling/JetErosion.h's, runs on the
-// physical clock. The block: x from -4 R to the travel + 4 R, y within +-5 R, z from -8 R to 0 (R the
-// jet's radius); it stands for a half-space: its faces but the top carry the scene's rock boundary
-// (rock/Band.h: dashpots, and springs for the rock beyond at rock.boundary_spring_depths R).
+// physical clock. The block holds the water's region (coupling/JetCut.h, jetWaterRegion()) at every
+// point of the travel and a cell beyond it, and at least x from -4 R to the travel + 4 R, y within
+// +-5 R, z from -8 R to 0 (R the jet's radius): the water leaves its region over the rock's surface
+// and never falls from the block's edge. The block stands for a half-space: its faces but the top
+// carry the scene's rock boundary (rock/Band.h: dashpots, and springs for the rock beyond at
+// rock.boundary_spring_depths R).
 //
 // What it measures: the kerf's profile across the cut (the mean depth of each column of cells over
 // the measured stretch, the cells gone and the depth eroded into the top live cell) and from it the
