@@ -9,6 +9,7 @@ add_library(jetpick_drivers STATIC
   RunKerf.cpp
   RunSpecimen.cpp
   SceneCommand.cpp
+  Snapshots.cpp
   SpectrumCommand.cpp
   StudyCommon.cpp
   Sweep.cpp

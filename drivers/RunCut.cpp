@@ -3,6 +3,7 @@
 #include "Output.h"
 #include "Progress.h"
 #include "RunCommon.h"
+#include "Snapshots.h"
 #include "SummaryFile.h"
 #include "sim/Cut.h"
 #include "sim/CutReport.h"
@@ -64,40 +65,12 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
         std::cerr << "jetpick: jet.pore_pressure is experimental: in a cut it fractures the whole band "
                      "(docs/decisions/pore-pressure.md)\n";
 
-    const int snapshots = scene.output.vtkSnapshots;
-    std::vector<std::pair<double, std::string>> pvd;
+    SnapshotSeries snapshots(out, scene.output.vtkSnapshots);
     double outputSeconds = 0;
-    int nextSnapshot = 0;
     Progress progress("cut", ctx.quiet);
-    if (snapshots > 0) makeDirectory(out + "/vtk");
-    std::vector<int> pvdParts;
-    auto snapshot = [&] {
-        const auto t0 = std::chrono::steady_clock::now();
-        const std::string name = fmt::format("vtk/rock_{:06d}.vtu", cut.rock().step);
-        writeRockVtu(out + "/" + name, cut.rock());
-        pvd.emplace_back(cut.rock().time, name);
-        pvdParts.push_back(0);
-        if (const JetCut* jet = cut.jet()) {
-            // The water of the same time, as part 1 of the series.
-            const sph::WcsphFluid& f = jet->fluid();
-            const sph::ParticleSet& p = f.particles();
-            std::vector<double> pressure(p.size());
-            for (size_t i = 0; i < p.size(); ++i)
-                pressure[i] = f.params().eos.pressure(p.rho[i], f.params().eos.rho0 * p.energy[i]);
-            const std::string water = fmt::format("vtk/water_{:06d}.vtp", cut.rock().step);
-            writeParticlesVtp(out + "/" + water, {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &pressure, &p.rho});
-            pvd.emplace_back(cut.rock().time, water);
-            pvdParts.push_back(1);
-        }
-        writePvd(out + "/rock.pvd", pvd, pvdParts);
-        outputSeconds += seconds(t0);
-    };
     try {
         while (!cut.done()) {
-            if (snapshots > 0 && cut.progress() * snapshots >= nextSnapshot) {
-                snapshot();
-                ++nextSnapshot;
-            }
+            snapshots.maybe(cut.progress(), cut.rock(), cut.jet());
             cut.step();
             const ForceSample& f = cut.history().back();
             progress.update(cut.progress(),
@@ -115,7 +88,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
     }
     RockModel& rock = cut.rock();
     updateEnergy(rock);
-    if (snapshots > 0) snapshot();
+    snapshots.write(rock, cut.jet());
     progress.finish(fmt::format("done, {} steps", rock.step));
 
     // The record: the steady part, its forces, the groove, the specific energy, the spectrum.
@@ -145,7 +118,7 @@ int runCut(const SceneDesc& scene, RunContext& ctx) {
 
     summary.timing.wall = seconds(ctx.wallStart);
     summary.timing.threads = ctx.threads;
-    summary.timing.output = outputSeconds;
+    summary.timing.output = outputSeconds + snapshots.seconds();
     writeFinalManifest(ctx);
     writeSummary(out + "/summary.json", summary, ctx.version); // last: marks the run complete
     if (!ctx.quiet) {

@@ -2,6 +2,7 @@
 #include "Output.h"
 #include "Progress.h"
 #include "RunCommon.h"
+#include "Snapshots.h"
 #include "SummaryFile.h"
 #include "sim/Kerf.h"
 #include "sim/RunSummary.h"
@@ -23,9 +24,11 @@ int runKerf(const SceneDesc& scene, RunContext& ctx) {
                                  scene.jet.pressure * 1e-6, rock.numCells, scene.rock.voxelSize * 1e3,
                                  scene.pick.speed * 60.0, scene.pick.speedUp, ctx.threads, out);
     Progress progress("run", ctx.quiet);
+    SnapshotSeries snapshots(out, scene.output.vtkSnapshots);
     double runSeconds = 0;
     try {
         while (!kerf.done()) {
+            snapshots.maybe(kerf.progress(), rock, &kerf.jet());
             const auto t0 = std::chrono::steady_clock::now();
             kerf.step();
             runSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -43,6 +46,7 @@ int runKerf(const SceneDesc& scene, RunContext& ctx) {
         return kNumerical;
     }
     updateEnergy(kerf.rock());
+    snapshots.write(rock, &kerf.jet());
     const KerfProfile p = kerf.profile();
     progress.finish(fmt::format("done, {} steps, kerf {:.2f} mm deep, {:.2f} mm wide", rock.step,
                                 p.maxDepth * 1e3, p.width * 1e3));
@@ -70,6 +74,7 @@ int runKerf(const SceneDesc& scene, RunContext& ctx) {
     summary.timing.wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - ctx.wallStart).count();
     summary.timing.threads = ctx.threads;
+    summary.timing.output = snapshots.seconds();
     writeFinalManifest(ctx);
     writeSummary(out + "/summary.json", summary, ctx.version); // last: marks the run complete
     if (!ctx.quiet)
