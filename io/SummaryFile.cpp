@@ -29,11 +29,9 @@ json erosionJson(const JetErosionLaw& law, double pressureMax, double partialVol
 
 /// The cap on the water's load on a rock cell (coupling/RockWall.h).
 json loadCapJson(const LoadCapRecord& c) {
-    return {{"cap_MPa", c.cap * 1e-6},
-            {"impulse_delivered_N_s", c.delivered},
-            {"impulse_lost_N_s", c.lost},
-            {"cell_loads", c.cellLoads},
-            {"cell_loads_at_cap", c.capped}};
+    return {
+        {"cap_MPa", c.cap * 1e-6},    {"filter_us", c.filter * 1e6}, {"impulse_delivered_N_s", c.delivered},
+        {"impulse_lost_N_s", c.lost}, {"cell_loads", c.cellLoads},   {"cell_loads_at_cap", c.capped}};
 }
 
 json timingJson(const RunTiming& t) {
@@ -213,6 +211,8 @@ json kerfJson(const RunSummary& s, const KerfRecord& k, const json& version) {
               {"area_mm2", k.area * 1e6},
               {"measured_from_mm", k.measuredFrom * 1e3},
               {"measured_to_mm", k.measuredTo * 1e3},
+              {"axis_depth_mm", k.axisDepth * 1e3},
+              {"axis_depth_sd_mm", k.axisDepthSd * 1e3},
               {"removed_volume_mm3", k.removedVolume * 1e9},
               {"eroded_cells", k.erodedCells},
               {"eroded_by_jet", k.erodedByJet},

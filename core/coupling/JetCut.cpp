@@ -73,6 +73,8 @@ JetCut::JetCut(const SceneDesc& scene, const Vec3& tip)
     // (coupling/PorePressure.h), and the jet's load on a cell goes no higher (coupling/RockWall.h).
     mPorePressure.setCap(mErosion.law().cap);
     if (scene.jet.loadCap) mWall.setLoadCap(mErosion.law().cap);
+    // The rock takes the water's load filtered as the erosion law takes its pressure (coupling/RockWall.h).
+    if (scene.jet.loadFilter) mWall.setLoadFilter(mErosion.law().filterTime);
     mCarryAll = scene.jet.carry == "all";
     sph::NozzleDesc nd;
     nd.exit = plus(tip, mLayout.exit);

@@ -8,8 +8,10 @@
 // meet exactly; owing less (f well below 1, where f dt is about one water step), it takes whole
 // stable steps and runs ahead of f times the rock's clock by less than one step, and a rock step
 // in which it owes nothing takes none. The rock carries the mean force of the last water steps
-// until the next ones:
-//   f = 1    both run on one clock: the impulse the water loses is the one the rock gains;
+// until the next ones, filtered per cell over 4 R / c of the water's time (jet.load_filter,
+// coupling/RockWall.h):
+//   f = 1    both run on one clock: the impulse the water loses is the one the rock gains (later,
+//            through the filter);
 //   f < 1    the water runs on a slower clock. The free jet is quasi-steady in the pick's frame,
 //            so it is carried along with the pick by (1 - f) of each rock step's travel (`jet.carry
 //            = "jet"`: the water moving along the jet's axis at kFreeJet of its speed or more,

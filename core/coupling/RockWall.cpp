@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <unordered_set>
 
 namespace jetpick {
 namespace {
@@ -80,6 +81,14 @@ std::vector<uint8_t> nearDead(const std::vector<uint8_t>& live, const std::array
     return b;
 }
 
+} // namespace
+
+namespace {
+/// The coordinates of an ijkKey().
+Ijk ijkOfKey(uint64_t key) {
+    const auto v = [&](int shift) { return int32_t((key >> shift) & 0x1fffffu) - (1 << 20); };
+    return {v(42), v(21), v(0)};
+}
 } // namespace
 
 void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallParticles& wall) {
@@ -230,6 +239,36 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
         mFaces.push_back(faces);
     }
     mImpulse.assign(mCells.size(), {0.0, 0.0, 0.0});
+    // A cell that has left the wall (eroded) hands what it holds to the cell behind it along the
+    // impulse's largest component, the rock the water now presses on, when that one is in the wall.
+    if (!held.empty()) {
+        std::unordered_set<uint64_t> inWall;
+        for (size_t k = 0; k < mCells.size(); ++k) inWall.insert(ijkKey(rock.topology.cellIjk[mCells[k]]));
+        std::vector<std::pair<uint64_t, std::array<double, 3>>> moved;
+        for (auto it = held.begin(); it != held.end();) {
+            if (inWall.count(it->first)) {
+                ++it;
+                continue;
+            }
+            const auto& j = it->second;
+            const int a = std::abs(j[0]) >= std::max(std::abs(j[1]), std::abs(j[2])) ? 0
+                          : std::abs(j[1]) >= std::abs(j[2])                         ? 1
+                                                                                     : 2;
+            Ijk behind = ijkOfKey(it->first);
+            (a == 0 ? behind.i : a == 1 ? behind.j : behind.k) += j[size_t(a)] > 0.0 ? 1 : -1;
+            const uint64_t to = ijkKey(behind);
+            if (inWall.count(to)) {
+                moved.push_back({to, j});
+                it = held.erase(it);
+            } else {
+                ++it;
+            }
+        }
+        for (const auto& [to, j] : moved) {
+            auto& t = held[to];
+            for (size_t c = 0; c < 3; ++c) t[c] += j[c];
+        }
+    }
     for (size_t k = 0; k < mCells.size() && !held.empty(); ++k) {
         const uint64_t key = ijkKey(rock.topology.cellIjk[mCells[k]]);
         const auto it = held.find(key);
@@ -326,23 +365,29 @@ std::array<double, 3> RockWall::loads(const RockModel& rock, double duration, st
     if (mNodeSlot.size() < rock.numNodes) mNodeSlot.assign(rock.numNodes, kNone);
     mHeld.clear();
     const double face = rock.dynamics.voxelSize * rock.dynamics.voxelSize;
+    // The filter delivers this share of each cell's store over the batch (all of it without one).
+    const double share = mFilter > 0.0 ? -std::expm1(-duration / mFilter) : 1.0;
     for (size_t k = 0; k < mCells.size(); ++k) {
-        double f[3] = {mImpulse[k][0] / duration, mImpulse[k][1] / duration, mImpulse[k][2] / duration};
+        double f[3] = {share * mImpulse[k][0] / duration, share * mImpulse[k][1] / duration,
+                       share * mImpulse[k][2] / duration};
         if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) continue;
-        std::array<double, 3> keep{0.0, 0.0, 0.0};
+        std::array<double, 3> keep{(1.0 - share) * mImpulse[k][0], (1.0 - share) * mImpulse[k][1],
+                                   (1.0 - share) * mImpulse[k][2]};
+        bool held = share < 1.0;
         if (mCap > 0.0) {
             const double most = mCap * face * std::max(1, int(mFaces[k]));
             const double size = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
             if (size > most) {
                 const double scale = most / size;
                 for (int c = 0; c < 3; ++c) {
-                    keep[size_t(c)] = mImpulse[k][size_t(c)] * (1.0 - scale);
+                    keep[size_t(c)] += f[c] * (1.0 - scale) * duration;
                     f[c] *= scale;
                 }
-                mHeld.push_back({ijkKey(rock.topology.cellIjk[mCells[k]]), keep});
+                held = true;
                 ++mCappedLoads;
             }
         }
+        if (held) mHeld.push_back({ijkKey(rock.topology.cellIjk[mCells[k]]), keep});
         ++mCellLoads;
         mDelivered += std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) * duration;
         for (int a = 0; a < 8; ++a) {

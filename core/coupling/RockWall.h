@@ -61,16 +61,30 @@ class RockWall {
     /// unbounded by default). The force on a cell is then at most this times its exposed area,
     /// h^2 per face with no live neighbour (at least one face's). The impulse above that is held in
     /// the cell's account and delivered by the next loads(), and a rebuild() keeps it by the cell's
-    /// voxel coordinates; what a cell holds when it leaves the wall is counted in withheld(). Why:
+    /// voxel coordinates; a cell that leaves the wall hands what it holds to the live cell behind it
+    /// along the impulse's largest component when that one is in the wall, or else it is counted in
+    /// withheld(). Why:
     /// the SPH water's impacts reach ten to twenty times the stagnation pressure on a cell (the
     /// weakly compressible water's hammer, particle by particle); a continuous jet puts at most
     /// its stagnation pressure on the rock as a continuum, and the grain-scale work of its
     /// transients is the erosion law's (coupling/JetErosion.h, docs/decisions/jet-load-cap.md).
     void setLoadCap(double pressure) { mCap = pressure; }
     double loadCap() const { return mCap; }
-    /// The impulse held back by the cap that never reached the rock (its cell left the wall), N s.
+    /// The water's load on the rock filtered over `time` (s of the water's clock; 0, the default: no
+    /// filter). Each cell's impulse, what the water gave and what the cell still holds, is a store
+    /// that loads() delivers at the rate store / time (the exact share 1 - exp(-duration / time) over
+    /// a batch): a first-order filter of the water's force on the cell whose store is the held
+    /// impulse above, so that the rock gets the water's whole impulse, later, but a load that
+    /// fluctuates faster than `time` only as its mean. Why: the rock's cracking and plasticity have
+    /// no time in them and follow a load's extremes, so the SPH water's fluctuations from particle to
+    /// particle crack the rock more the more of the water's time there is per physical time
+    /// (docs/decisions/jet-load-filter.md).
+    void setLoadFilter(double time) { mFilter = time; }
+    double loadFilter() const { return mFilter; }
+    /// The impulse held back by the cap or the filter that never reached the rock (its cell left the
+    /// wall with no cell behind it in the wall), N s.
     double withheld() const { return mWithheld; }
-    /// The impulse held back by the cap now, to be delivered, N s.
+    /// The impulse held back by the cap and the filter now, to be delivered, N s.
     double held() const;
     /// Over all loads(): the impulse delivered to the rock (the cells' |force| times the duration),
     /// N s; the loads of a cell, and those at the cap.
@@ -100,6 +114,7 @@ class RockWall {
     std::vector<std::array<double, 3>> mImpulse; ///< per entry of mCells, N s
     std::vector<uint8_t> mFaces;                 ///< per entry of mCells: its faces with no live neighbour
     double mCap = 0;                             ///< the load cap, Pa (0: none)
+    double mFilter = 0;                          ///< the load filter's time, s (0: none)
     double mWithheld = 0;                        ///< see withheld(), N s
     double mDelivered = 0;                       ///< see delivered(), N s
     size_t mCellLoads = 0, mCappedLoads = 0;

@@ -206,6 +206,9 @@ std::vector<ParamSpec> buildTable() {
         boolean("jet.load_cap", M(jet.loadCap),
                 "the water loads a rock cell with at most the jet's stagnation pressure; the impulse above "
                 "it is delivered later (coupling/RockWall.h)"),
+        boolean("jet.load_filter", M(jet.loadFilter),
+                "the water's load on a rock cell filtered over the time sound takes to cross the jet twice, "
+                "as the erosion's pressure; the impulse is delivered later (coupling/RockWall.h)"),
         choice("jet.carry", {"jet", "all"}, M(jet.carry),
                "below coupling rate 1, the water carried with the pick for the rest of each step: the free "
                "jet only, or all of it"),

@@ -132,6 +132,9 @@ struct JetDesc {
     /// The water's load on a rock cell is at most the jet's stagnation pressure over its exposed
     /// faces; what the water gives above that is held and delivered later (coupling/RockWall.h).
     bool loadCap = true;
+    /// The water's load on a rock cell filtered over the erosion's pressure filter, 4 R / c of the
+    /// water's time (coupling/RockWall.h, setLoadFilter()).
+    bool loadFilter = true;
     /// Below coupling rate 1, the water carried along with the pick for the rest of each step: "jet"
     /// the free jet only (water moving along the jet's axis at most of its speed, relative to the
     /// pick), "all" every particle (coupling/JetCut.h).

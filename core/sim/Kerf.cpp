@@ -143,6 +143,22 @@ KerfProfile KerfSimulation::profile() const {
     return p;
 }
 
+KerfSimulation::AxisDepth KerfSimulation::axisDepth(double from, double to) const {
+    AxisDepth a;
+    double sum = 0, sum2 = 0;
+    for (const KerfSample& s : mHistory) {
+        if (s.travel < from || s.travel > to) continue;
+        ++a.samples;
+        sum += s.depth;
+        sum2 += s.depth * s.depth;
+    }
+    if (a.samples == 0) return a;
+    const double n = double(a.samples);
+    a.mean = sum / n;
+    a.sd = a.samples > 1 ? std::sqrt(std::max(0.0, (sum2 - n * a.mean * a.mean) / (n - 1.0))) : 0.0;
+    return a;
+}
+
 double KerfSimulation::removedVolume() const {
     const double h = mRock->dynamics.voxelSize;
     size_t gone = 0;

@@ -64,6 +64,14 @@ class KerfSimulation {
     KerfSample underAxis() const;
     /// The kerf's profile over the measured stretch (see above).
     KerfProfile profile() const;
+    /// The kerf the jet cuts as it passes: the mean and standard deviation (m) of the depth under its
+    /// axis over the samples of history() whose travel lies in [from, to], and their count. The final
+    /// profile adds what the water running and standing in the kerf erodes behind the jet.
+    struct AxisDepth {
+        double mean = 0, sd = 0;
+        size_t samples = 0;
+    };
+    AxisDepth axisDepth(double from, double to) const;
     /// The volume removed by the jet: the cells gone and the depth eroded into live cells, m^3.
     double removedVolume() const;
     /// The mean push of the water on the rock over the run, N (along z, downward positive).

@@ -40,6 +40,7 @@ std::array<double, 3> meanOver(const std::vector<ForceSample>& history,
 LoadCapRecord loadCapRecord(const RockWall& wall) {
     LoadCapRecord r;
     r.cap = wall.loadCap();
+    r.filter = wall.loadFilter();
     r.delivered = wall.delivered();
     r.lost = wall.withheld() + wall.held();
     r.cellLoads = wall.cellLoads();
@@ -228,6 +229,9 @@ RunSummary summarizeKerf(const SceneDesc& scene, const KerfSimulation& kerf, dou
     k.area = p.area;
     k.measuredFrom = p.from;
     k.measuredTo = p.to;
+    const KerfSimulation::AxisDepth axis = kerf.axisDepth(p.from, p.to);
+    k.axisDepth = axis.mean;
+    k.axisDepthSd = axis.sd;
     k.removedVolume = kerf.removedVolume();
     k.erodedCells = rock.erodedCells;
     k.erodedByJet = rock.erodedByJet;

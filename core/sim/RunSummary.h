@@ -40,6 +40,7 @@ struct StressRange {
 /// The cap on the water's load on a rock cell (coupling/RockWall.h; the summary's `jet.load_cap`).
 struct LoadCapRecord {
     double cap = 0;       ///< Pa (0: off)
+    double filter = 0;    ///< the load filter's time, s of the water's clock (0: off)
     double delivered = 0; ///< the impulse the rock was given, N s
     double lost = 0;      ///< held by the cap and never given (its cell left, or the run ended), N s
     size_t cellLoads = 0, capped = 0; ///< a cell's loads, and those at the cap
@@ -103,6 +104,7 @@ struct KerfRecord {
     double pressure = 0;                     ///< Pa
     double depth = 0, width = 0, area = 0;   ///< the profile's: m, m, m^2
     double measuredFrom = 0, measuredTo = 0; ///< the measured stretch along x, m
+    double axisDepth = 0, axisDepthSd = 0;   ///< under the jet's axis as it passed the stretch, m
     double removedVolume = 0;                ///< m^3
     size_t erodedCells = 0, erodedByJet = 0, erodedByTension = 0;
     double jetRadius = 0, jetSpeed = 0, standoff = 0, couplingRate = 0; ///< m, m/s, m, -

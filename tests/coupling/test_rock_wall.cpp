@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <random>
 
 using namespace jetpick;
@@ -44,6 +45,28 @@ void appendColumn(sph::WcsphFluid& fluid, double speed, double squeeze) {
                 fluid.particles().append(1.5e-3 + i * 0.2e-3, 1.5e-3 + j * 0.2e-3, (k + 0.6) * 0.2e-3, 0, 0,
                                          -speed, 1000.0 * (1.0 + squeeze * (k == 0)), 0.0);
 }
+
+/// A column of appendColumn() at `speed` over a 4 x 4 x 2 block of 1 mm cells and its wall, which
+/// `setUp` configures before the first rebuild; the water's rates computed once, `fz` its force on the
+/// wall along z.
+struct ColumnOnBlock {
+    template <class SetUp>
+    ColumnOnBlock(double speed, double squeeze, SetUp setUp)
+        : fp(fluidParamsFromScene(SceneDesc().water)), fluid(fp), rock(test::rockBlock(4, 4, 2, 1e-3)),
+          wall(fp.spacing, fluid.kernel().support()) {
+        setUp(wall);
+        wall.rebuild(*rock, region, fluid.wall());
+        appendColumn(fluid, speed, squeeze);
+        fluid.computeRates();
+        for (double f : fluid.wallForceZ()) fz += f;
+    }
+    sph::FluidParams fp;
+    sph::WcsphFluid fluid;
+    std::unique_ptr<RockModel> rock;
+    const Box region{{-1, -1, -1}, {1, 1, 1}};
+    RockWall wall;
+    double fz = 0;
+};
 
 /// Distance of a point inside the block from its outer faces.
 double toBlockFaces(double x, double y, double z, double lx, double ly, double lz) {
@@ -247,19 +270,13 @@ TEST_CASE("the load cap: a cell takes at most the cap over its exposed faces, an
           "[coupling][momentum]") {
     // The column of the test above, at 300 m/s: its hammer on the block's top cells is far above a
     // cap of 5 MPa, so the cap holds some of each cell's impulse and hands it on.
-    SceneDesc s;
-    const sph::FluidParams fp = fluidParamsFromScene(s.water);
-    sph::WcsphFluid fluid(fp);
     const double h = 1e-3, cap = 5e6, dt = 5e-9;
-    auto rock = test::rockBlock(4, 4, 2, h);
-    const Box region{{-1, -1, -1}, {1, 1, 1}};
-    RockWall rw(fp.spacing, fluid.kernel().support());
-    rw.setLoadCap(cap);
-    rw.rebuild(*rock, region, fluid.wall());
-    appendColumn(fluid, 300.0, 0.05);
-    fluid.computeRates();
-    double fz = 0;
-    for (double f : fluid.wallForceZ()) fz += f;
+    ColumnOnBlock column(300.0, 0.05, [&](RockWall& w) { w.setLoadCap(cap); });
+    sph::WcsphFluid& fluid = column.fluid;
+    auto& rock = column.rock;
+    const Box& region = column.region;
+    RockWall& rw = column.wall;
+    const double fz = column.fz;
     REQUIRE(-fz > 4 * cap * h * h); // more than the cap allows any one cell
     rw.accumulate(fluid, dt);
 
@@ -314,16 +331,80 @@ TEST_CASE("the load cap: a cell takes at most the cap over its exposed faces, an
     CHECK(impulse == Approx(fz * dt).epsilon(1e-9));
     CHECK(rw.withheld() == 0.0);
 
-    // What a cell holds when it leaves the wall is counted as withheld, to the last bit.
+    // What a cell holds when it leaves the wall goes to the cell behind it, the one the water now
+    // presses on; with none there, it is counted as withheld, to the last bit.
     fluid.computeRates();
     rw.accumulate(fluid, dt);
     rw.loads(*rock, dt, loads);
     const double before = rw.held();
     REQUIRE(before > 0.0);
     const uint32_t gone = rock->index->cellIndex({2, 2, -1});
+    const uint32_t below = rock->index->cellIndex({2, 2, -2});
     REQUIRE(gone != kNoIndex);
+    REQUIRE(below != kNoIndex);
     rock->status[gone] = uint8_t(CellStatus::Eroded);
+    rw.rebuild(*rock, region, fluid.wall());
+    CHECK(rw.withheld() == 0.0);
+    CHECK(rw.held() == Approx(before).epsilon(1e-12));
+    rock->status[below] = uint8_t(CellStatus::Eroded); // the block is two cells deep: none behind it
     rw.rebuild(*rock, region, fluid.wall());
     CHECK(rw.withheld() > 0.0);
     CHECK(rw.held() + rw.withheld() == Approx(before).epsilon(1e-12));
+}
+
+TEST_CASE("the load filter: a cell's load follows the water's force with the filter's time, and the "
+          "impulse is the rock's to the last bit",
+          "[coupling][momentum]") {
+    // The column of the tests above, one water state, its force given batch after batch: the load of
+    // each cell rises as F (1 - exp(-t / tau)) (the oracle of a first-order filter of a step), and
+    // once the water stops, what the filter held goes on to the rock until the whole impulse is there.
+    const double h = 1e-3, dt = 5e-9, tau = 4e-8;
+    ColumnOnBlock column(100.0, 0.01, [&](RockWall& w) { w.setLoadFilter(tau); });
+    sph::WcsphFluid& fluid = column.fluid;
+    auto& rock = column.rock;
+    const Box& region = column.region;
+    RockWall& rw = column.wall;
+    const double fz = column.fz;
+    const sph::FluidParams& fp = column.fp;
+    REQUIRE(fz < 0.0);
+    std::vector<NodeLoad> loads;
+    double impulse = 0;
+    const int rise = 12;
+    for (int n = 1; n <= rise; ++n) {
+        rw.accumulate(fluid, dt);
+        const double f = rw.loads(*rock, dt, loads)[2];
+        CHECK(f == Approx(fz * -std::expm1(-n * dt / tau)).epsilon(1e-9));
+        impulse += f * dt;
+    }
+    // A rebuild keeps the filter's store; without water it drains at the same rate.
+    const double store = rw.held();
+    rw.rebuild(*rock, region, fluid.wall());
+    CHECK(rw.held() == Approx(store).epsilon(1e-12));
+    const double last = fz * -std::expm1(-rise * dt / tau);
+    const double storeZ = rise * fz * dt - impulse; // what the filter holds, along z
+    for (int n = 1; n <= 2000 && rw.held() > 1e-15 * std::abs(fz) * dt; ++n) {
+        const double f = rw.loads(*rock, dt, loads)[2];
+        if (n <= 3)
+            CHECK(f ==
+                  Approx(storeZ / dt * -std::expm1(-dt / tau) * std::exp(-(n - 1) * dt / tau)).epsilon(1e-9));
+        CHECK(std::abs(f) <= std::abs(last) * (1 + 1e-12));
+        impulse += f * dt;
+    }
+    CHECK(impulse == Approx(rise * fz * dt).epsilon(1e-9));
+    CHECK(rw.withheld() == 0.0);
+
+    // With the cap as well, no cell takes more than the cap, and the impulse still all arrives.
+    RockWall capped(fp.spacing, fluid.kernel().support());
+    capped.setLoadFilter(tau);
+    capped.setLoadCap(2e5);
+    capped.rebuild(*rock, region, fluid.wall());
+    double total = 0;
+    for (int n = 1; n <= 20000 && (n <= rise || capped.held() > 1e-15 * std::abs(fz) * dt); ++n) {
+        if (n <= rise) capped.accumulate(fluid, dt);
+        const double f = capped.loads(*rock, dt, loads)[2];
+        for (const auto& l : loads) CHECK(std::abs(l.f[2]) <= 8 * 0.125 * 2e5 * h * h * 3 * (1 + 1e-12));
+        total += f * dt;
+    }
+    CHECK(capped.cappedLoads() > 0);
+    CHECK(total == Approx(rise * fz * dt).epsilon(1e-9));
 }
