@@ -360,30 +360,26 @@ TEST_CASE("the load filter: a cell's load follows the water's force with the fil
     // once the water stops, what the filter held goes on to the rock until the whole impulse is there.
     const double h = 1e-3, dt = 5e-9, tau = 4e-8;
     ColumnOnBlock column(100.0, 0.01, [&](RockWall& w) { w.setLoadFilter(tau); });
-    sph::WcsphFluid& fluid = column.fluid;
-    auto& rock = column.rock;
-    const Box& region = column.region;
     RockWall& rw = column.wall;
     const double fz = column.fz;
-    const sph::FluidParams& fp = column.fp;
     REQUIRE(fz < 0.0);
     std::vector<NodeLoad> loads;
     double impulse = 0;
     const int rise = 12;
     for (int n = 1; n <= rise; ++n) {
-        rw.accumulate(fluid, dt);
-        const double f = rw.loads(*rock, dt, loads)[2];
+        rw.accumulate(column.fluid, dt);
+        const double f = rw.loads(*column.rock, dt, loads)[2];
         CHECK(f == Approx(fz * -std::expm1(-n * dt / tau)).epsilon(1e-9));
         impulse += f * dt;
     }
     // A rebuild keeps the filter's store; without water it drains at the same rate.
     const double store = rw.held();
-    rw.rebuild(*rock, region, fluid.wall());
+    rw.rebuild(*column.rock, column.region, column.fluid.wall());
     CHECK(rw.held() == Approx(store).epsilon(1e-12));
     const double last = fz * -std::expm1(-rise * dt / tau);
     const double storeZ = rise * fz * dt - impulse; // what the filter holds, along z
     for (int n = 1; n <= 2000 && rw.held() > 1e-15 * std::abs(fz) * dt; ++n) {
-        const double f = rw.loads(*rock, dt, loads)[2];
+        const double f = rw.loads(*column.rock, dt, loads)[2];
         if (n <= 3)
             CHECK(f ==
                   Approx(storeZ / dt * -std::expm1(-dt / tau) * std::exp(-(n - 1) * dt / tau)).epsilon(1e-9));
@@ -394,14 +390,14 @@ TEST_CASE("the load filter: a cell's load follows the water's force with the fil
     CHECK(rw.withheld() == 0.0);
 
     // With the cap as well, no cell takes more than the cap, and the impulse still all arrives.
-    RockWall capped(fp.spacing, fluid.kernel().support());
+    RockWall capped(column.fp.spacing, column.fluid.kernel().support());
     capped.setLoadFilter(tau);
     capped.setLoadCap(2e5);
-    capped.rebuild(*rock, region, fluid.wall());
+    capped.rebuild(*column.rock, column.region, column.fluid.wall());
     double total = 0;
     for (int n = 1; n <= 20000 && (n <= rise || capped.held() > 1e-15 * std::abs(fz) * dt); ++n) {
-        if (n <= rise) capped.accumulate(fluid, dt);
-        const double f = capped.loads(*rock, dt, loads)[2];
+        if (n <= rise) capped.accumulate(column.fluid, dt);
+        const double f = capped.loads(*column.rock, dt, loads)[2];
         for (const auto& l : loads) CHECK(std::abs(l.f[2]) <= 8 * 0.125 * 2e5 * h * h * 3 * (1 + 1e-12));
         total += f * dt;
     }
