@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <unordered_set>
+#include <unordered_map>
 
 namespace jetpick {
 namespace {
@@ -81,22 +81,19 @@ std::vector<uint8_t> nearDead(const std::vector<uint8_t>& live, const std::array
     return b;
 }
 
-} // namespace
-
-namespace {
 /// The coordinates of an ijkKey().
 Ijk ijkOfKey(uint64_t key) {
     const auto v = [&](int shift) { return int32_t((key >> shift) & 0x1fffffu) - (1 << 20); };
     return {v(42), v(21), v(0)};
 }
+
 } // namespace
 
 void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallParticles& wall) {
-    // What the cap holds goes to the same cells in the new wall (the rock may have been renumbered
-    // since loads(), so by their voxel coordinates).
-    std::unordered_map<uint64_t, std::array<double, 3>> held;
-    for (const auto& [key, j] : mHeld) held.emplace(key, j);
-    mHeld.clear();
+    // What the cap and the filter hold goes to the same cells in the new wall (the rock may have
+    // been renumbered since loads(), so by their voxel coordinates).
+    std::vector<std::pair<uint64_t, std::array<double, 3>>> held;
+    held.swap(mHeld);
     wall.clear();
     mCells.clear();
     mFaces.clear();
@@ -239,45 +236,35 @@ void RockWall::rebuild(const RockModel& rock, const Box& region, sph::WallPartic
         mFaces.push_back(faces);
     }
     mImpulse.assign(mCells.size(), {0.0, 0.0, 0.0});
-    // A cell that has left the wall (eroded) hands what it holds to the cell behind it along the
-    // impulse's largest component, the rock the water now presses on, when that one is in the wall.
+    // Each held impulse goes to its cell; a cell that has left the wall (eroded) hands it to the
+    // cell behind it along the impulse's largest component, the rock the water now presses on, when
+    // that one is in the wall, and else it is lost. In mHeld's order, so runs repeat exactly.
     if (!held.empty()) {
-        std::unordered_set<uint64_t> inWall;
-        for (size_t k = 0; k < mCells.size(); ++k) inWall.insert(ijkKey(rock.topology.cellIjk[mCells[k]]));
-        std::vector<std::pair<uint64_t, std::array<double, 3>>> moved;
-        for (auto it = held.begin(); it != held.end();) {
-            if (inWall.count(it->first)) {
-                ++it;
+        std::unordered_map<uint64_t, size_t> slotOf;
+        for (size_t k = 0; k < mCells.size(); ++k)
+            slotOf.emplace(ijkKey(rock.topology.cellIjk[mCells[k]]), k);
+        std::vector<uint8_t> holds(mCells.size(), 0);
+        for (const auto& [key, j] : held) {
+            auto it = slotOf.find(key);
+            if (it == slotOf.end()) {
+                const int a = std::abs(j[0]) >= std::max(std::abs(j[1]), std::abs(j[2])) ? 0
+                              : std::abs(j[1]) >= std::abs(j[2])                         ? 1
+                                                                                         : 2;
+                Ijk behind = ijkOfKey(key);
+                (a == 0 ? behind.i : a == 1 ? behind.j : behind.k) += j[size_t(a)] > 0.0 ? 1 : -1;
+                it = slotOf.find(ijkKey(behind));
+            }
+            if (it == slotOf.end()) {
+                mWithheld += std::sqrt(j[0] * j[0] + j[1] * j[1] + j[2] * j[2]);
                 continue;
             }
-            const auto& j = it->second;
-            const int a = std::abs(j[0]) >= std::max(std::abs(j[1]), std::abs(j[2])) ? 0
-                          : std::abs(j[1]) >= std::abs(j[2])                         ? 1
-                                                                                     : 2;
-            Ijk behind = ijkOfKey(it->first);
-            (a == 0 ? behind.i : a == 1 ? behind.j : behind.k) += j[size_t(a)] > 0.0 ? 1 : -1;
-            const uint64_t to = ijkKey(behind);
-            if (inWall.count(to)) {
-                moved.push_back({to, j});
-                it = held.erase(it);
-            } else {
-                ++it;
-            }
+            for (size_t c = 0; c < 3; ++c) mImpulse[it->second][c] += j[c];
+            holds[it->second] = 1;
         }
-        for (const auto& [to, j] : moved) {
-            auto& t = held[to];
-            for (size_t c = 0; c < 3; ++c) t[c] += j[c];
-        }
+        // A rebuild before the next loads() hands it on again.
+        for (size_t k = 0; k < mCells.size(); ++k)
+            if (holds[k]) mHeld.push_back({ijkKey(rock.topology.cellIjk[mCells[k]]), mImpulse[k]});
     }
-    for (size_t k = 0; k < mCells.size() && !held.empty(); ++k) {
-        const uint64_t key = ijkKey(rock.topology.cellIjk[mCells[k]]);
-        const auto it = held.find(key);
-        if (it == held.end()) continue;
-        mImpulse[k] = it->second;
-        mHeld.push_back({key, it->second}); // a rebuild before the next loads() hands it on again
-        held.erase(it);
-    }
-    for (const auto& [key, j] : held) mWithheld += std::sqrt(j[0] * j[0] + j[1] * j[1] + j[2] * j[2]);
     mPressureTime.assign(mTrackPressure ? mCells.size() : 0, 0.0);
     mWetTime.assign(mTrackPressure ? mCells.size() : 0, 0.0);
 }
